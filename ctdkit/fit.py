@@ -32,6 +32,7 @@ from ctdkit.thermocline import (
     DERIVED,
     STATUS_MESSAGES,
     ModelName,
+    _succeeded,
     fit_arrays,
     get_model,
 )
@@ -239,11 +240,22 @@ class ThermoclineFit:
 
 # ------------------------------------------------------------------------------ inputs
 def _prepare_raw(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
-    """Down leg (when the cast has one) of a raw cast, bin-averaged."""
+    """Down leg (when the cast has one) of a raw cast, in water, bin-averaged."""
     try:
         ds = select_leg(ds, "down")
     except (ValueError, ProfileSchemaError):
         pass  # no detectable down leg: use every sample
+    # samples above the sea surface (depth < 0: in air, on deck) are not water
+    depth = ds["depth"]
+    if depth.ndim == 1 and bool((depth.values < 0).any()):
+        ds = ds.isel({depth.dims[0]: ~(depth.values < 0)})
+    z = ds["depth"].values
+    zf = z[np.isfinite(z)]
+    if ds["depth"].ndim == 1 and zf.size > 1 and bool((np.diff(zf) >= bin_size).all()):
+        # already levels at least a bin apart (a binned .cnv, an Argo profile): no
+        # sample would share a bin, so keep the levels rather than snap them to centres
+        dim = ds["depth"].dims[0]
+        return ds.isel({dim: np.isfinite(z)}).swap_dims({dim: DEPTH_DIM})
     return bin_average(ds, bin_size)
 
 
@@ -301,12 +313,12 @@ def fit_thermocline(
     *,
     model: ModelName = "six-parameter",
     variable: str = "temperature",
-    bin_size: float = 0.5,
+    bin_size: float = 0.25,
     weights: str | ArrayLike | None = None,
     errors: Errors = "ignore",
     min_points: int | None = None,
     min_delta_t: float = 0.5,
-    max_iter: int = 100,
+    max_iter: int = 300,
     **options: Any,
 ) -> ThermoclineFit:
     """Fit a parametric thermocline model to one cast or to many.
@@ -328,8 +340,10 @@ def fit_thermocline(
         The model (see :mod:`ctdkit.thermocline`).
     variable : str, default 'temperature'
         Temperature variable of a Dataset (e.g. ``'temperature_2'``).
-    bin_size : float, default 0.5
-        Bin width for raw casts [m].
+    bin_size : float, default 0.25
+        Bin width for raw casts [m]: fine enough to give a 1 m step four
+        levels, coarse enough to average several scans of a 24 Hz CTD (about
+        six at 1 m/s); a 4 Hz profiler descending at 1 m/s keeps one scan a bin.
     weights : str or array_like, optional
         Per-level weights: the name of a Dataset variable (e.g. ``'count'``) or
         an array broadcastable to the temperatures.
@@ -450,7 +464,7 @@ def fit_thermocline(
 
     params = {k: conv(values[..., i]) for i, k in enumerate(names)}
     errs = {k: conv(stderr[..., i]) for i, k in enumerate(names)}
-    success = status == 0
+    success = _succeeded(status)
     attrs = {
         "min_delta_t": min_delta_t,
         "max_iter": max_iter,
@@ -476,7 +490,7 @@ def fit_thermocline(
     return res
 
 
-def fitted_dataset(ds: xr.Dataset, fit: ThermoclineFit, *, bin_size: float = 0.5) -> xr.Dataset:
+def fitted_dataset(ds: xr.Dataset, fit: ThermoclineFit, *, bin_size: float = 0.25) -> xr.Dataset:
     """The binned cast(s) of ``ds`` with the fit: parameters, ``temperature_fit``, ``gradient_fit``.
 
     A valid ctdkit profile (dimension ``depth``, optional ``cast``) that

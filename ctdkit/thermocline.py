@@ -67,11 +67,22 @@ STATUS_MESSAGES = {
     "below min_delta_t={min_delta_t} °C",
     3: "did not converge in {max_iter} iterations",
     4: "no maximum gradient inside the thermocline: the fitted peak lies outside "
-    "[z_top, z_bottom] or the quadratic gradient has no maximum (a <= 0)",
+    "[z_top, z_bottom], the six-parameter gradient does not peak there (max_gradient "
+    "between gradient_above and gradient_below) or the quadratic gradient has no "
+    "maximum (a <= 0)",
     5: "poor fit: RMSE {rmse:.3g} °C exceeds max_rmse={max_rmse} °C (the model does not "
     "describe this cast; too coarse or stepped?)",
+    6: "converged with the peak held at the binned gradient maximum: the model does not "
+    "fit this cast to its noise (stepped or curved), and the free peak was elsewhere",
 }
-_OK, _FEW, _FLAT, _NOCONV, _NOPEAK, _POOR = 0, 1, 2, 3, 4, 5
+_OK, _FEW, _FLAT, _NOCONV, _NOPEAK, _POOR, _HELD = 0, 1, 2, 3, 4, 5, 6
+#: Status codes that count as a successful fit.
+SUCCESS_CODES = (_OK, _HELD)
+
+
+def _succeeded(status: ArrayLike) -> np.ndarray:
+    return np.isin(status, SUCCESS_CODES)
+
 
 #: Derived quantities every fit reports (NaN where a model does not define them).
 DERIVED = ("z_top", "z_bottom", "z_max_gradient", "max_gradient")
@@ -93,6 +104,8 @@ class ThermoclineModel:
     linear: bool = False
     #: Indices of ``theta`` in which T(z) is linear (solved exactly for the start).
     amplitudes: tuple[int, ...] = ()
+    #: Index of ``theta`` that is the depth of the gradient peak (None: no such parameter).
+    peak_index: int | None = None
 
     def temperature(self, z: ArrayLike, **params: ArrayLike) -> FloatArray:
         """Temperature T(z) [°C] of the public parameters (broadcasting)."""
@@ -304,6 +317,7 @@ class SixParameterModel(ThermoclineModel):
         return np.where(z <= zm, ga + (gm - ga) * (1 - ua**2), gb + (gm - gb) * (1 - ub**2))
 
     amplitudes = (0, 1, 2, 3)
+    peak_index = 4
 
     # theta = t0, ga, gm, gb, zm, log ha, log hb
     def evaluate(self, z, theta):  # noqa: D102
@@ -490,6 +504,8 @@ class SigmoidModel(ThermoclineModel):
 
     amplitudes = (0, 1, 2, 3)
 
+    peak_index = 4
+
     # theta = t0, g_m, g_d, delta_t, z0, log h
     def evaluate(self, z, theta):  # noqa: D102
         t0, gm, gd, dt, z0, lh = (theta[:, i : i + 1] for i in range(6))
@@ -672,7 +688,9 @@ class Guess:
     Attributes
     ----------
     z_max, g_max : numpy.ndarray
-        Depth [m] and value [°C/m] of the peak of the smoothed gradient.
+        Depth [m] and value [°C/m] of the peak of the smoothed gradient over the
+        step that holds the maximum of the 1 m-binned gradient
+        (:func:`thermocline_depth`): which step of a staircase is "the" thermocline.
     z_top, z_bottom : numpy.ndarray
         Depths where the gradient falls to half its peak (above the background) [m].
     g_above, g_below : numpy.ndarray
@@ -683,6 +701,17 @@ class Guess:
         Temperature drop between ``z_top`` and ``z_bottom`` [°C].
     spacing : numpy.ndarray
         Median level spacing [m].
+    noise : numpy.ndarray
+        Noise of the cast's temperatures, 1.4826·median|Δ²T|/√6 over all its
+        levels [°C] (robust to the thermocline and to the steps of a staircase).
+    z_anchor : numpy.ndarray
+        Depth of the maximum of the 1 m-binned gradient of the median-filtered
+        cast (:func:`thermocline_depth`; the levels themselves when they are 1 m
+        apart or more) [m], where a stepped cast's fit may hold its peak.
+    step_top, step_bottom : numpy.ndarray
+        Depths of the gradient minima that separate the strongest step from a
+        neighbouring step above / below it (a staircase) [m]; −inf / +inf when
+        there is none.  The default fit window stops there (see :func:`fit_arrays`).
     """
 
     z_max: FloatArray
@@ -694,6 +723,16 @@ class Guess:
     t0: FloatArray
     delta_t: FloatArray
     spacing: FloatArray
+    noise: FloatArray
+    z_anchor: FloatArray
+    step_top: FloatArray
+    step_bottom: FloatArray
+
+
+#: A neighbouring step of a staircase: its smoothed gradient rises above the
+#: valley between it and the strongest step by this fraction of the strongest
+#: step's height above the background (and by 4 noise levels of the gradient).
+STEP_RISE = 0.2
 
 
 def initial_guess(depth: ArrayLike, temperature: ArrayLike) -> Guess:
@@ -777,7 +816,11 @@ def _guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
     gs = np.where(np.isfinite(gs), gs, g)
     ok = np.isfinite(gs).any(axis=-1)
     fill = np.where(np.isfinite(gs), gs, -np.inf)
-    p = np.argmax(fill, axis=-1)
+    # which step of a staircase: the one holding the maximum of the 1 m-binned
+    # gradient (:func:`thermocline_depth`); its peak is that of the smoothed gradient
+    # over the step (robust to spikes): the levels around it above half the largest
+    # smoothed gradient, or within a bin of it
+    p, zpk = _step_peak(zq, tq, fill, dz)
     rows = np.arange(n)
     gmax = np.where(ok, fill[rows, p], np.nan)
     with np.errstate(invalid="ignore"):
@@ -800,6 +843,10 @@ def _guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
         return zq[rows, kk] - side * w * dz
 
     zmax = zq[rows, p]
+    noise = (
+        _noise(ts, np.isfinite(ts).astype(np.float64)) if ts.shape[-1] > 2 else np.full(n, np.nan)
+    )
+    step_top, step_bottom = _step_edges(zq, gs, noise, up, dn, gmax, bg, dz)
     ztop = np.where(up >= 0, crossing(up, -1), zlo)
     zbot = np.where(dn < q, crossing(dn, 1), zhi)
     ztop = np.minimum(ztop, zmax - 0.5 * dz)
@@ -832,7 +879,69 @@ def _guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
         t0=t0 + nan,
         delta_t=tt[:, 0] - tt[:, 1] + nan,
         spacing=dz,
+        noise=noise + nan,
+        z_anchor=zpk + nan,
+        step_top=step_top,
+        step_bottom=step_bottom,
     )
+
+
+def _step_peak(zq, tq, fill, dz) -> tuple[np.ndarray, FloatArray]:
+    """Grid index of the smoothed-gradient peak of the step holding the binned maximum."""
+    n, q = fill.shape
+    rows = np.arange(n)
+    zpk, _ = thermocline_depth(zq, tq, spacing=1.0 if (dz < 1.0).any() else None)
+    zpk = np.atleast_1d(zpk)
+    ok = np.isfinite(zpk)
+    k = np.argmin(np.abs(zq - np.where(ok, zpk, 0.0)[:, None]), axis=-1)
+    top = np.max(fill, axis=-1, initial=-np.inf)
+    with np.errstate(invalid="ignore"):
+        bg = np.median(np.where(np.isfinite(fill), fill, 0.0), axis=-1) if q else np.zeros(n)
+        high = fill >= (bg + 0.5 * (top - bg))[:, None]
+    j = np.arange(q)[None, :]
+    lo = np.where(~high & (j < k[:, None]), j, -1).max(axis=-1, initial=-1)
+    hi = np.where(~high & (j > k[:, None]), j, q).min(axis=-1, initial=q)
+    step = (j > lo[:, None]) & (j < hi[:, None]) & high[rows, k][:, None]
+    near = np.abs(zq - zq[rows, k][:, None]) <= np.maximum(dz, 1.0)[:, None]
+    p = np.argmax(np.where(step | near, fill, -np.inf), axis=-1)
+    return np.where(ok, p, np.argmax(fill, axis=-1)), zpk
+
+
+def _step_edges(zq, gs, noise, up, dn, gmax, bg, dz) -> tuple[FloatArray, FloatArray]:
+    """Valleys of the smoothed gradient between the strongest step and its neighbours.
+
+    Vectorised over casts: from three levels beyond the half-height crossings
+    ``up``/``dn`` of the peak (the layer keeps at least three), the nearest
+    level whose G stands :data:`STEP_RISE` of the peak's height (and four
+    gradient noise levels) above the running minimum of G towards the peak is
+    a neighbouring step; the depth of that minimum is the edge.  −inf/+inf where there is none.
+    """
+    n, q = gs.shape
+    rows = np.arange(n)
+    j = np.arange(q)[None, :]
+    fin = np.isfinite(gs)
+    # noise of the 1-2-1 smoothed centred difference: ~0.43 σ_T / Δz
+    rise = np.maximum(STEP_RISE * (gmax - bg), 4 * 0.43 * np.nan_to_num(noise) / dz)
+    out = []
+    for side, start in ((-1, up), (1, dn)):
+        # flip so that "away from the peak" is increasing j, starting at the crossing
+        g_, f_ = (gs, fin) if side > 0 else (gs[:, ::-1], fin[:, ::-1])
+        s0 = start if side > 0 else q - 1 - start
+        # the layer keeps three levels or more; levels without a gradient take no part
+        beyond = (j >= s0[:, None] + 3) & f_
+        r = np.where(beyond, g_, np.inf)
+        rmin = np.minimum.accumulate(r, axis=-1)
+        with np.errstate(invalid="ignore"):
+            step = beyond & (g_ - rmin >= rise[:, None])
+        has = step.any(-1) & (s0 >= 0) & (s0 < q)
+        k = np.where(has, np.argmax(step, axis=-1), 0)
+        # the valley: where the running minimum was set, last time before k
+        seg = np.where(beyond & (j <= k[:, None]), g_, np.inf)
+        v = np.argmin(seg, axis=-1)
+        v = v if side > 0 else q - 1 - v
+        edge = np.where(has, zq[rows, np.clip(v, 0, q - 1)], side * np.inf)
+        out.append(edge)
+    return out[0], out[1]
 
 
 # --------------------------------------------------------------------------- fitter
@@ -887,20 +996,34 @@ class BatchFit:
     @property
     def success(self) -> np.ndarray:
         """True where the fit succeeded."""
-        return self.status == _OK
+        return _succeeded(self.status)
 
 
 def _names(model: ThermoclineModel) -> tuple[str, ...]:
     return model.params + tuple(d for d in DERIVED if d not in model.params)
 
 
-def _window(zs, g: Guess, depth_range, window) -> tuple[FloatArray, FloatArray]:
+def _window(zs, g: Guess, depth_range, window, need=0, steps=True) -> tuple[FloatArray, ...]:
     zlo = np.nanmin(np.where(np.isfinite(zs), zs, np.nan), axis=-1, initial=np.inf)
     zhi = np.nanmax(np.where(np.isfinite(zs), zs, -np.inf), axis=-1, initial=-np.inf)
     if window is not None:
         pad = window * (g.z_bottom - g.z_top) + 8 * g.spacing
         zlo = np.maximum(zlo, g.z_top - pad)
         zhi = np.minimum(zhi, g.z_bottom + pad)
+    if window is not None and steps:
+        # a staircase: stop at the valleys next to the strongest step, where that leaves
+        # three levels or more for the layer (and ``need`` in all)
+        with np.errstate(invalid="ignore"):
+
+            def levels(a, b):
+                return ((zs >= a[:, None]) & (zs <= b[:, None])).sum(-1)
+
+            slo = np.where(levels(g.step_top, g.z_top) >= 3, np.maximum(zlo, g.step_top), zlo)
+            shi = np.where(
+                levels(g.z_bottom, g.step_bottom) >= 3, np.minimum(zhi, g.step_bottom), zhi
+            )
+            cut = levels(slo, shi) >= need
+        zlo, zhi = np.where(cut, slo, zlo), np.where(cut, shi, zhi)
     if depth_range is not None:
         zlo = np.maximum(zlo, depth_range[0])
         zhi = np.minimum(zhi, depth_range[1])
@@ -1024,6 +1147,63 @@ def _lm(
     return theta, conv, iters, a, cost
 
 
+#: The model "fits to the noise" when its RMSE is at most this many noise levels.
+MISFIT = 2.0
+#: A held peak stays within this many bins (1 m, or the level spacing when coarser)
+#: of the binned gradient maximum.
+HOLD = 0.5
+
+
+def _hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
+    """Refit the casts whose free fit is misfit-dominated with the peak held at ``g.z_anchor``."""
+    val, se, rss, conv, it = free
+    n = z.shape[0]
+    held = np.zeros(n, dtype=bool)
+    k = model.peak_index
+    zm = model.from_public(val[:, : len(model.params)])[:, k]
+    h = HOLD * np.maximum(g.spacing, 1.0)
+    za = np.clip(g.z_anchor, zlo, zhi)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ms = rss / np.maximum(w.sum(-1), 1e-300)
+        misfit = ~(ms <= (MISFIT * _cast_noise(g, t, w)) ** 2)
+        away = ~(np.abs(zm - za) <= h)
+    idx = np.flatnonzero(misfit & away & np.isfinite(za))
+    if not idx.size:
+        return val, se, rss, conv, it, held
+    sub = Guess(*(np.asarray(getattr(g, f))[idx] for f in Guess.__dataclass_fields__))
+    a = za[idx]
+    sub = Guess(
+        **{
+            **sub.__dict__,
+            "z_max": a,
+            "z_top": np.minimum(sub.z_top, a - 0.5 * sub.spacing),
+            "z_bottom": np.maximum(sub.z_bottom, a + 0.5 * sub.spacing),
+        }
+    )
+    v2, s2, r2, c2, i2 = _nonlinear_fit(
+        model,
+        z[idx],
+        t[idx],
+        w[idx],
+        sub,
+        zlo[idx],
+        zhi[idx],
+        opts,
+        starts,
+        restart,
+        peak=(a - h[idx], a + h[idx]),
+    )
+    with np.errstate(invalid="ignore"):
+        take = c2 & (r2 <= (1.0 + anchor) ** 2 * rss[idx])
+    it = it.copy()
+    it[idx] += i2
+    val, se, rss, conv = val.copy(), se.copy(), rss.copy(), conv.copy()
+    pick = idx[take]
+    val[pick], se[pick], rss[pick], conv[pick] = v2[take], s2[take], r2[take], c2[take]
+    held[pick] = True
+    return val, se, rss, conv, it, held
+
+
 def _stderr_delta(
     model: ThermoclineModel, theta: FloatArray, cov: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
@@ -1062,15 +1242,32 @@ def _noise(t: FloatArray, w: FloatArray) -> FloatArray:
     return np.where(c[:, 0] > 0, 1.4826 / np.sqrt(6.0) * 0.5 * (lo + hi), np.nan)
 
 
+def _width_pairs(starts) -> tuple[tuple[float, float], ...]:
+    """Every (upper, lower) pair of the width factors, the first factor's pair first."""
+    f = [float(x) for x in starts]
+    if not f:
+        raise ValueError("starts must hold at least one width factor; found ()")
+    return ((f[0], f[0]), *((a, b) for a in f for b in f if (a, b) != (f[0], f[0])))
+
+
+def _cast_noise(g: Guess, t: FloatArray, w: FloatArray) -> FloatArray:
+    """The noise of each whole cast, else (fewer than 3 levels) of its fit window."""
+    return np.where(np.isfinite(g.noise), g.noise, _noise(t, w))
+
+
 def _start_thetas(model, g: Guess, factors) -> FloatArray:
-    """Starting parameters, one block per factor: the guessed widths scaled by it."""
+    """Starting parameters, one block per factor: the guessed widths scaled by it.
+
+    A factor is a number (both widths) or a pair (upper width, lower width).
+    """
     th0 = []
     for f in factors:
+        fa, fb = (f, f) if np.ndim(f) == 0 else f
         gs = Guess(
             **{
                 **g.__dict__,
-                "z_top": g.z_max - f * (g.z_max - g.z_top),
-                "z_bottom": g.z_max + f * (g.z_bottom - g.z_max),
+                "z_top": g.z_max - fa * (g.z_max - g.z_top),
+                "z_bottom": g.z_max + fb * (g.z_bottom - g.z_max),
             }
         )
         th0.append(model.guess(gs))
@@ -1078,9 +1275,12 @@ def _start_thetas(model, g: Guess, factors) -> FloatArray:
     return np.where(np.isfinite(theta0), theta0, 0.0)
 
 
-def _nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart):
+def _nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None):
     n = z.shape[0]
     lo, hi = model.bounds(zlo, zhi, g.spacing)
+    if peak is not None:  # the gradient peak held in [peak[0], peak[1]]
+        k = model.peak_index
+        lo[:, k], hi[:, k] = np.maximum(lo[:, k], peak[0]), np.minimum(hi[:, k], peak[1])
     theta, conv, iters, a, cost = _lm(
         model, z, t, w, _start_thetas(model, g, starts[:1]), lo, hi, zlo, **opts
     )
@@ -1091,7 +1291,7 @@ def _nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart):
         if restart is not None:
             with np.errstate(invalid="ignore", divide="ignore"):
                 ms = cost / np.maximum(w.sum(-1), 1e-300)
-                again = np.flatnonzero(~(ms <= (restart * _noise(t, w)) ** 2))
+                again = np.flatnonzero(~(ms <= (restart * _cast_noise(g, t, w)) ** 2))
         if again.size:
             k = len(starts) - 1
             sub = Guess(*(np.asarray(getattr(g, f))[again] for f in Guess.__dataclass_fields__))
@@ -1268,11 +1468,12 @@ def fit_arrays(
     z_bottom: ArrayLike | None = None,
     min_points: int | None = None,
     min_delta_t: float = 0.5,
-    max_iter: int = 100,
+    max_iter: int = 300,
     ftol: float = 1e-8,
     xtol: float = 1e-8,
     starts: tuple[float, ...] = (1.0, 0.5, 2.0, 0.25, 4.0),
-    restart: float | None = 3.0,
+    restart: float | None = 2.0,
+    anchor: float | None = 0.1,
     max_rmse: float | None = 0.5,
     chunk_size: int | None = None,
     workers: int | None = None,
@@ -1310,12 +1511,23 @@ def fit_arrays(
         and the lowest-cost fit is kept.  The first start is fitted for every
         cast; the others (in one batch) only for the casts that need them, see
         ``restart``.  ``(1.0,)`` fits one start.
-    restart : float or None, default 3.0
+    restart : float or None, default 2.0
         Run the further ``starts`` for a cast when the RMSE of its first fit
         exceeds ``restart`` times the noise of its data in the fit window
         (1.4826·median|Δ²T|/√6, robust to the thermocline itself); a smooth
         cast that fits to its noise costs one start, a stepped or spiky one
         gets every start.  ``None`` runs every start for every cast.
+    anchor : float or None, default 0.1
+        When the fit of a cast leaves residuals above twice its noise (the
+        model does not describe it: a staircase, a curved layer) and its peak is
+        more than half a bin from the maximum of the binned gradient
+        (``Guess.z_anchor``, 1 m bins), the cast is fitted again with the peak
+        held within half a bin (0.5 m, or half the level spacing when coarser)
+        of that maximum; the held fit is kept if its RMSE exceeds the free one
+        by at most this fraction (status 6, a success).  On such casts the
+        least-squares peak is set by the misfit, not by the data (the RMSE is
+        nearly flat across the steps), and the observed maximum is the better
+        answer to "where is the strongest gradient".  ``None``: never.
     z_top, z_bottom : array_like, optional
         Thermocline top and bottom for the ``three-parameter`` fit window [m];
         default from :func:`initial_guess`.
@@ -1324,7 +1536,7 @@ def fit_arrays(
     min_delta_t : float, default 0.5
         A cast whose temperature drop across its strongest gradient (between the
         half-height points) is below this [°C] has no thermocline.
-    max_iter : int, default 50
+    max_iter : int, default 300
         Levenberg–Marquardt iterations.
     ftol, xtol : float
         Stop when the relative decrease of the cost or the relative step is below these.
@@ -1412,8 +1624,9 @@ def fit_arrays(
         max_iter=max_iter,
         ftol=ftol,
         xtol=xtol,
-        starts=tuple(float(f) for f in starts),
+        starts=_width_pairs(starts),
         restart=restart,
+        anchor=None if anchor is None else check_positive(anchor, "anchor"),
     )
     if chunk_size is None:
         split = 2 if workers is None else max(int(workers), 1)
@@ -1432,7 +1645,7 @@ def fit_arrays(
     cat = [np.concatenate([p[k] for p in parts]) for k in range(7)]
     if max_rmse is not None and loss == "linear":
         with np.errstate(invalid="ignore"):
-            poor = (cat[4] == _OK) & (cat[2] > check_positive(max_rmse, "max_rmse"))
+            poor = _succeeded(cat[4]) & (cat[2] > check_positive(max_rmse, "max_rmse"))
         cat[4] = np.where(poor, _POOR, cat[4])
         cat[0][poor] = np.nan
         cat[1][poor] = np.nan
@@ -1475,6 +1688,7 @@ def _fit_block(
     xtol,
     starts,
     restart,
+    anchor,
 ):
     w = w[sl]
     n = t.shape[0]
@@ -1484,7 +1698,10 @@ def _fit_block(
     ws = np.take_along_axis(w, order, axis=-1)
     nvalid = valid.sum(-1)
     g = _guess_sorted(zs, ts, nvalid)
-    zlo, zhi = _window(zs, g, depth_range, window)
+    p = 4 if mdl.linear else len(mdl.params)
+    need = 2 * p + 2 if min_points is None else int(min_points)
+    # with a robust loss the cast is spiky: fine structure is not told from spikes
+    zlo, zhi = _window(zs, g, depth_range, window, need, steps=loss == "linear")
     with np.errstate(invalid="ignore"):
         inwin = valid & (zs >= zlo[:, None]) & (zs <= zhi[:, None]) & (ws > 0)
     # gather each cast's fit window into the first columns: the batch is only as wide
@@ -1502,8 +1719,6 @@ def _fit_block(
     zfit = np.where(inwin, zs, 0.0)
     tfit = np.where(inwin, ts, 0.0)
     nn = inwin.sum(-1)
-    p = 4 if mdl.linear else len(mdl.params)
-    need = 2 * p + 2 if min_points is None else int(min_points)
     status = np.zeros(n, dtype=np.int64)
     with np.errstate(invalid="ignore"):
         flat = ~(g.delta_t >= min_delta_t)
@@ -1516,6 +1731,7 @@ def _fit_block(
     rmse = np.full(n, np.nan)
     iters = np.zeros(n, dtype=np.int64)
     if go.size:
+        held = np.zeros(go.size, dtype=bool)
         gg = Guess(*(np.asarray(getattr(g, f))[go] for f in Guess.__dataclass_fields__))
         if mdl.linear:
             val, se, rm, _ = _cubic_fit(
@@ -1531,18 +1747,13 @@ def _fit_block(
             conv = np.ones(go.size, dtype=bool)
             it = np.ones(go.size, dtype=np.int64)
         else:
-            val, se, rss, conv, it = _nonlinear_fit(
-                mdl,
-                zfit[go],
-                tfit[go],
-                wfit[go],
-                gg,
-                zlo[go],
-                zhi[go],
-                dict(loss=loss, f_scale=f_scale, max_iter=max_iter, ftol=ftol, xtol=xtol),
-                starts,
-                restart,
-            )
+            lm = dict(loss=loss, f_scale=f_scale, max_iter=max_iter, ftol=ftol, xtol=xtol)
+            args = (mdl, zfit[go], tfit[go], wfit[go], gg, zlo[go], zhi[go], lm, starts, restart)
+            free = _nonlinear_fit(*args)
+            if anchor is not None and mdl.peak_index is not None and loss == "linear":
+                val, se, rss, conv, it, held = _hold_peak(*args, anchor, free)
+            else:
+                val, se, rss, conv, it = free
             sw = np.maximum(wfit[go].sum(-1), 1e-300)
             rm = np.sqrt(rss / sw)
         values[go], stderr[go], rmse[go], iters[go] = val, se, rm, it
@@ -1555,7 +1766,12 @@ def _fit_block(
         else:
             with np.errstate(invalid="ignore"):
                 ok = (val[:, i_t] < zm) & (zm < val[:, i_b])
+                if mdl.name == "six-parameter":
+                    # the gradient must peak at z_max (or dip, for an inversion)
+                    ga, gm, gb = (val[:, names.index(k)] for k in mdl.params[1:4])
+                    ok &= (gm - ga) * (gm - gb) > 0
         st = np.where((st == _OK) & ~ok, _NOPEAK, st)
+        st = np.where((st == _OK) & held, _HELD, st)
         status[go] = st
         if mdl.name == "three-layer":
             # maximum-gradient point: the cubic of fig. 2.6 between the fitted top and bottom
@@ -1572,7 +1788,7 @@ def _fit_block(
                 i_g = names.index("max_gradient")
                 values[good, i_m], values[good, i_g] = zmc, gmc
                 stderr[good, i_m], stderr[good, i_g] = sez, seg
-        failed = status != _OK
+        failed = ~_succeeded(status)
         values[failed] = np.nan
         stderr[failed] = np.nan
         rmse[failed] = np.nan

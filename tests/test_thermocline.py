@@ -471,6 +471,95 @@ def test_initial_guess_and_cubic():
     assert n[0] == 9
 
 
+# ------------------------------------------------------------- staircases, held peaks
+def _steps(z, *steps):
+    """Sum of tanh steps (depth, drop, half-width) on 20 °C."""
+    return 20.0 - sum(dt / 2 * np.tanh((z - z0) / h) for z0, dt, h in steps)
+
+
+def test_window_stops_at_the_valley_before_a_neighbouring_step():
+    z = np.arange(0.0, 80.0, 0.5)
+    noise = np.random.default_rng(5).normal(0.0, 0.005, z.size)
+    # a sharp step (0.71 °C/m) at 26 m over a broad one (0.38 °C/m) at 40 m
+    t = _steps(z, (40.0, 3.0, 4.0), (26.0, 1.0, 0.7)) + noise
+    g = initial_guess(z, t)
+    assert g.z_max[0] == pytest.approx(26.0) and np.isneginf(g.step_top[0])
+    assert 28.0 <= g.step_bottom[0] <= 31.0  # the valley between the steps
+    fit = fit_arrays(z, t)
+    zm = fit.values[0, fit.names.index("z_max_gradient")]
+    assert fit.success[0] and zm == pytest.approx(26.0, abs=0.5)
+    # window: one thermocline span plus eight levels above the top, down to the valley
+    pad = (g.z_bottom[0] - g.z_top[0]) + 8 * 0.5
+    assert fit.n[0] == ((z >= g.z_top[0] - pad) & (z <= g.step_bottom[0])).sum() == 19
+    # a robust loss (spikes) keeps the uncut window
+    assert fit_arrays(z, t, loss="soft_l1").n[0] == 27
+
+
+def test_smooth_noisy_thermoclines_have_no_steps_and_no_held_peaks():
+    rng = np.random.default_rng(3)
+    z, t, _ = _random_six(500, rng)
+    noisy = t + rng.normal(0.0, 0.01, t.shape)
+    g = initial_guess(z, noisy)
+    assert np.isfinite(g.step_top).mean() < 0.01 and np.isfinite(g.step_bottom).mean() < 0.01
+    # the noise of each cast, from all its levels: σ = 0.01 °C
+    assert np.median(g.noise) == pytest.approx(0.01, rel=0.15)
+    fit = fit_arrays(z, noisy, min_delta_t=0.1)
+    assert (fit.status == 6).sum() == 0  # fits to the noise are never held
+
+
+@given(st.floats(0.3, 1.5), st.floats(25.0, 60.0), st.integers(0, 2**31))
+@settings(max_examples=15, deadline=None)
+def test_held_peak_stays_by_the_binned_maximum(dt, z0, seed):
+    # any cast: a held fit (status 6) has its peak within half a bin of Guess.z_anchor and
+    # an RMSE within 10 % of the free fit's; anchor=None never holds
+    z = np.arange(0.0, 90.0, 0.5)
+    rng = np.random.default_rng(seed)
+    t = _steps(z, (z0, 3.0, 3.0), (z0 - 6.0, dt, 0.2), (z0 + 5.0, dt, 0.2))
+    t = t + rng.normal(0.0, 0.003, z.size)
+    held, free = fit_arrays(z, t), fit_arrays(z, t, anchor=None)
+    assert not (free.status == 6).any()
+    if held.status[0] == 6:
+        za = initial_guess(z, t).z_anchor[0]
+        assert abs(held.values[0, held.names.index("z_max_gradient")] - za) <= 0.5 + 1e-9
+        assert held.rmse[0] <= 1.1 * free.rmse[0] + 1e-12
+    else:
+        np.testing.assert_array_equal(held.values, free.values)
+
+
+def test_a_gradient_that_does_not_peak_is_no_thermocline_peak():
+    # T = 20 - 0.002 z²: G = 0.004 z rises all the way down; no fit may call a point of it
+    # the maximum gradient (the six-parameter G_max must exceed both layer gradients)
+    z = np.arange(0.0, 80.0, 0.5)
+    fit = fit_arrays(z, 20.0 - 0.002 * z**2, min_delta_t=0.1)
+    assert fit.status[0] == 4 and np.isnan(fit.values[0]).all()
+    assert "does not peak there" in ctdkit.thermocline.STATUS_MESSAGES[4]
+
+
+def test_width_pairs_and_starts():
+    from ctdkit.thermocline import _width_pairs
+
+    assert _width_pairs((1.0, 0.5)) == ((1.0, 1.0), (1.0, 0.5), (0.5, 1.0), (0.5, 0.5))
+    assert _width_pairs((2.0,)) == ((2.0, 2.0),)
+    with pytest.raises(ValueError, match="starts must hold at least one width factor"):
+        fit_arrays(np.arange(40.0), np.linspace(20, 10, 40), starts=())
+
+
+def test_raw_cast_in_air_samples_and_levels_are_kept_as_levels():
+    # samples above the surface (in air, on deck) are not fitted; a raw cast whose samples
+    # are already levels a bin apart or more (a binned .cnv) is fitted on those levels
+    z = np.arange(0.0, 60.0, 1.0) + 0.37
+    t = SigmoidProfile(z0=25.0, h=3.0, delta_t=6.0, t0=20.0).temperature(z)
+    ds = ctdkit.make_profile(depth=z, temperature=t, latitude=45.0)
+    air = ctdkit.make_profile(
+        depth=np.r_[-0.3, -0.1, z], temperature=np.r_[35.0, 33.0, t], latitude=45.0
+    )
+    a, b = fit_thermocline(ds), fit_thermocline(air)
+    assert a.success and a.params == b.params
+    assert a.n == b.n
+    out = fitted_dataset(ds, a)
+    np.testing.assert_allclose(out["depth"].values, z)  # not snapped to 0.25 m bin centres
+
+
 # ------------------------------------------------------------------------ real casts
 def _read(shared_data, rel):
     with warnings.catch_warnings():
@@ -478,65 +567,102 @@ def _read(shared_data, rel):
         return ctdkit.read(shared_data / rel)
 
 
-@pytest.mark.parametrize(
-    ("rel", "variable"),
-    [
-        ("glider/p5420304.nc", "temperature"),  # MANIFEST: down cast 36-39 m, -0.25 °C/m
-        ("ctd/ctd.cnv.gz", "temperature"),  # MANIFEST: -1.61 °C/m at 5 m
-    ],
-)
+# issue 5: the real casts of ../shared/data with a thermocline resolved by their sampling
+# (MANIFEST max |dT/dz| of the 1 m bins in the comments); the others are in
+# test_real_casts_the_model_does_not_meet and docs/user/50_thermocline.rst
+REAL_CASTS = [
+    ("ctd/CTD_with_sigma_e00.cnv", "temperature"),  # -0.63 °C/m at 42 m, three steps
+    ("ctd/CTD-spiked-unfiltered.cnv.bz2", "temperature"),  # -0.74 °C/m at 60 m, 24 Hz
+    ("ctd/ctd.cnv.gz", "temperature"),  # -1.61 °C/m at 5 m
+    ("ctd/BED0302.CNV", "temperature"),  # same cast untrimmed, garbage first scan
+    ("ctd/dPIRX010.cnv", "temperature_2"),  # -1.08 °C/m at 70 m, second step at 59-61 m
+    ("ctd/SBE19plus.cnv", "temperature"),  # -0.72 °C/m at 6 m, second step at 9-10 m, soak
+    ("glider/p5420304.nc", "temperature"),  # down cast 36-39 m, -0.25 °C/m
+]
+
+
+def _reference(ds, variable):
+    """The issue's reference: maximum of the 1 m-binned gradient of the down cast."""
+    try:
+        ds = ctdkit.select_leg(ds, "down")
+    except ValueError:
+        pass
+    return float(thermocline_depth(ds["depth"].values, ds[variable].values, spacing=1.0)[0])
+
+
+@pytest.mark.parametrize(("rel", "variable"), REAL_CASTS)
 def test_real_casts_with_a_thermocline(shared_data, rel, variable):
     ds = _read(shared_data, rel)
     fit = fit_thermocline(ds, variable=variable)
     assert fit.success, fit.message
-    down = ctdkit.select_leg(ds, "down")
-    z_ref, _ = thermocline_depth(down["depth"].values, down[variable].values, spacing=1.0)
     p = fit.params
-    assert abs(p["z_max_gradient"] - float(z_ref)) <= 1.0
+    assert abs(p["z_max_gradient"] - _reference(ds, variable)) <= 1.0
     assert p["z_top"] < p["z_max_gradient"] < p["z_bottom"]
     assert fit.rmse < 0.1
+    # the gradient peaks at z_max: max_gradient above both layer gradients
+    assert p["max_gradient"] > max(p["gradient_above"], p["gradient_below"])
 
 
-def test_real_cast_staircase_dual_sensor(shared_data):
-    # MANIFEST: dPIRX010 secondary sensor, -1.08 °C/m at 70 m (primary T fails below 967 dbar).
-    # Default window (guessed top/bottom ± one span + 8 levels, 55-82 m): peak within 1 m of
-    # the 1 m-binned maximum (69 m here), RMSE 0.130 °C, the least-squares floor of this
-    # window (a scipy least_squares search from every metre of z_max finds 0.131 °C): a second
-    # step of 0.45 °C/m at 59-61 m lies in the "mixed layer", where the model is linear.  The
-    # step alone (65-81 m, 16 levels, the fewest allowed) meets all three targets.
+def test_real_cast_staircase_window(shared_data):
+    # dPIRX010 secondary sensor: the 69 m step (1.08 °C/m) has a neighbour of 0.45 °C/m at
+    # 59-62 m.  The window stops at the valley between them (63.5 m), so the linear layer
+    # above the peak is not asked to hold the other step: RMSE 0.047 °C on 18 levels,
+    # against 0.130 °C over the window of one thermocline span each side (55-82 m).
     ds = _read(shared_data, "ctd/dPIRX010.cnv")
-    z_ref, _ = thermocline_depth(ds["depth"].values, ds["temperature_2"].values)
-    assert float(z_ref) == pytest.approx(69.0)
+    z, t = ds["depth"].values, ds["temperature_2"].values
+    g = initial_guess(z, t)
+    assert 63.0 < g.step_top[0] < 64.5 and g.step_bottom[0] > 80.0
     fit = fit_thermocline(ds, variable="temperature_2")
-    p = fit.params
-    assert abs(p["z_max_gradient"] - float(z_ref)) <= 1.0
-    assert p["z_top"] < p["z_max_gradient"] < p["z_bottom"]
-    assert fit.rmse == pytest.approx(0.130, abs=0.005)
-    step = fit_thermocline(ds, variable="temperature_2", depth_range=(65.0, 81.0), window=None)
-    p = step.params
-    assert abs(p["z_max_gradient"] - float(z_ref)) <= 1.0
-    assert p["z_top"] < p["z_max_gradient"] < p["z_bottom"]
-    assert step.rmse < 0.1 and step.n == 16
+    assert fit.n == 18 and fit.rmse == pytest.approx(0.047, abs=0.003)
+    assert fit.params["z_max_gradient"] == pytest.approx(69.1, abs=0.2)
+    wide = fit_thermocline(ds, variable="temperature_2", depth_range=(55.4, 81.8), window=None)
+    assert wide.rmse == pytest.approx(0.130, abs=0.005)
+    # the same peak: the window changes the layers, not the thermocline
+    assert wide.params["z_max_gradient"] == pytest.approx(fit.params["z_max_gradient"], abs=0.1)
+    # a robust loss means spikes, which cannot be told from fine structure: no cut
+    robust = fit_thermocline(ds, variable="temperature_2", loss="soft_l1")
+    assert robust.n == 27
 
 
-def test_real_cast_stepped_thermocline(shared_data):
-    # MANIFEST: CTD_with_sigma_e00, -0.63 °C/m at 42 m (1 m bins).  Three steps (34, 37, 40 m)
-    # of nearly equal strength: the binned maximum jumps with the bin size (41, 38, 42 m for
-    # 1, 2, 3 m bins) and the least-squares RMSE is flat in z_max (34-41 m within 0.007 °C,
-    # from scipy least_squares at fixed z_max), so no fit that minimises the RMSE puts z_max
-    # within 1 m of 41 m; its standard error says so (6 m).  RMSE and top < z_max < bottom hold.
+def test_real_cast_held_peak(shared_data):
+    # CTD_with_sigma_e00: steps at 35, 38 and 41 m of nearly equal strength (one level
+    # each), the 1 m-binned maximum at 41 m.  The free least-squares peak is at 42.6 m
+    # with a standard error of 6.9 m: the RMSE hardly depends on where the peak is, and the
+    # residuals (0.089 °C) are 9 times the noise of the cast, so the fit is refitted with
+    # the peak held within half a metre of the binned maximum, for 1 % more RMSE.
     ds = _read(shared_data, "ctd/CTD_with_sigma_e00.cnv")
-    z, t = ds["depth"].values, ds["temperature"].values
-    refs = [float(thermocline_depth(z, t, spacing=s)[0]) for s in (1.0, 2.0, 3.0)]
-    assert refs == [41.0, 38.0, 42.0]
+    free = fit_thermocline(ds, anchor=None)
+    assert free.success and free.message == "converged"
+    assert free.params["z_max_gradient"] == pytest.approx(42.6, abs=0.2)
+    assert free.stderr["z_max_gradient"] > 5.0
     fit = fit_thermocline(ds)
-    p, se = fit.params, fit.stderr
-    assert fit.success and fit.rmse < 0.1
-    assert p["z_top"] < p["z_max_gradient"] < p["z_bottom"]
-    assert 34.0 < p["z_max_gradient"] < 36.0  # the upper step, 6 m above the 1 m-binned maximum
-    assert abs(p["z_max_gradient"] - refs[0]) < 1.5 * se["z_max_gradient"]
-    mid = fit_thermocline(ds, depth_range=(25.0, 60.0), window=None)
-    assert mid.rmse < 0.1 and 38.0 < mid.params["z_max_gradient"] < 40.0
+    assert fit.success and fit.message.startswith("converged with the peak held")
+    z_anchor = initial_guess(ds["depth"].values, ds["temperature"].values).z_anchor[0]
+    assert z_anchor == pytest.approx(41.0)
+    assert abs(fit.params["z_max_gradient"] - z_anchor) <= 0.5
+    assert free.rmse < fit.rmse <= 1.1 * free.rmse
+    # restarts: the single start stops in a worse minimum
+    one = fit_thermocline(ds, starts=(1.0,), anchor=None)
+    assert one.rmse == pytest.approx(0.0998, abs=0.001)
+    assert free.rmse == pytest.approx(0.0892, abs=0.001)
+
+
+def test_real_casts_the_model_does_not_meet(shared_data):
+    # Measured and documented (docs/user/50_thermocline.rst), not targets.
+    # small.cnv.bz2: a sharp onset at 10.5-11 m then a long tail; the 1 m-binned maximum
+    # is 12.0 m (the 0.5 m one 11.5 m), the fitted peak 10.9 m sits on the onset.
+    ds = _read(shared_data, "ctd/small.cnv.bz2")
+    fit = fit_thermocline(ds)
+    assert fit.success and fit.rmse < 0.05
+    assert fit.params["z_max_gradient"] == pytest.approx(10.85, abs=0.1)
+    assert _reference(ds, "temperature") == 12.0
+    # D4902337 (2 dbar Argo): two steps (20-22 m and 38-44 m) and a near-surface
+    # artefact that holds the 1 m-binned maximum (2 m); RMSE 0.22 °C over the 17-43 m window
+    ds = _read(shared_data, "argo/D4902337_219.nc")
+    fit = fit_thermocline(ds)
+    assert fit.success[0] and 0.2 < fit.rmse[0] < 0.25
+    assert 19.0 < fit.params["z_max_gradient"][0] < 21.0
+    assert _reference(ds.isel(cast=0), "temperature") == 2.0
 
 
 def test_real_argo_cast_is_too_coarse(shared_data):
@@ -621,13 +747,15 @@ def test_noise_estimate_and_adaptive_restart(shared_data):
     one, auto = fit_arrays(z, t, starts=(1.0,)), fit_arrays(z, t)
     np.testing.assert_array_equal(one.n_iter, auto.n_iter)
     np.testing.assert_array_equal(one.values, auto.values)
-    # a cast whose first fit leaves residuals >> noise gets the further starts: SBE19plus
-    # (MANIFEST: Sea-Bird's loop-edit test cast, -0.72 °C/m at 6 m) drops from 0.155 to 0.145 °C
-    ds = _read(shared_data, "ctd/SBE19plus.cnv")
+    # a cast whose first fit leaves residuals >> noise gets the further starts (pairs
+    # of width factors): p5420304 (MANIFEST: down cast 36-39 m) drops from 0.029 to
+    # 0.023 °C and its peak moves from 37.4 to 39.3 m
+    ds = _read(shared_data, "glider/p5420304.nc")
     one, auto = fit_thermocline(ds, starts=(1.0,)), fit_thermocline(ds)
     every = fit_thermocline(ds, restart=None)
-    assert one.rmse == pytest.approx(0.155, abs=0.002)
-    assert auto.rmse == pytest.approx(0.145, abs=0.002)
+    assert one.rmse == pytest.approx(0.0294, abs=0.001)
+    assert auto.rmse == pytest.approx(0.0234, abs=0.001)
+    assert auto.params["z_max_gradient"] == pytest.approx(39.3, abs=0.1)
     assert auto.rmse == every.rmse
 
 
