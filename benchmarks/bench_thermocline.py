@@ -58,7 +58,7 @@ def bench_batch(n: int) -> None:
     variants = {
         "default (adaptive multi-start)": {},
         "one start": {"starts": (1.0,)},
-        "5 starts for every cast": {"restart": None},
+        "every start (25 width pairs) for every cast": {"restart": None},
     }
     batched = {}
     for label, kw in variants.items():

@@ -28,6 +28,7 @@ from ctdkit.processing import (
     despike,
     median_mad,
     qc_summary,
+    stuck_value,
     vertical_gradient,
     wild_edit,
 )
@@ -41,7 +42,14 @@ from ctdkit.profile import (
     stack_casts,
     validate_profile,
 )
-from ctdkit.qc import FLAG_BITS, QCResult, despike_array, median_mad_array, wild_edit_array
+from ctdkit.qc import (
+    FLAG_BITS,
+    QCResult,
+    despike_array,
+    median_mad_array,
+    stuck_value_array,
+    wild_edit_array,
+)
 from ctdkit.slopes import (
     SlopeResult,
     VehicleRecord,
@@ -135,6 +143,8 @@ __all__ = [
     "SpacingResult",
     "split_legs",
     "stack_casts",
+    "stuck_value",
+    "stuck_value_array",
     "thermocline_depth",
     "ThermoclineFit",
     "ThesisESC",

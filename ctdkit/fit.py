@@ -251,7 +251,11 @@ def _prepare_raw(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
         ds = ds.isel({depth.dims[0]: ~(depth.values < 0)})
     z = ds["depth"].values
     zf = z[np.isfinite(z)]
-    if ds["depth"].ndim == 1 and zf.size > 1 and bool((np.diff(zf) >= bin_size).all()):
+    if ds["depth"].ndim == 1 and zf.size <= 1:
+        # no water column (nothing in water, or one sample): no level, "too few points"
+        dim = ds["depth"].dims[0]
+        return ds.isel({dim: np.isfinite(z)}).swap_dims({dim: DEPTH_DIM})
+    if ds["depth"].ndim == 1 and bool((np.diff(zf) >= bin_size).all()):
         # already levels at least a bin apart (a binned .cnv, an Argo profile): no
         # sample would share a bin, so keep the levels rather than snap them to centres
         dim = ds["depth"].dims[0]
@@ -275,7 +279,7 @@ def _binned(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
 def _kernel(depth, temperature, weights, *, model, **kw):
     """apply_ufunc kernel: leading dims flattened, fitted by fit_arrays, reshaped back."""
     lead = temperature.shape[:-1]
-    t2 = temperature.reshape(-1, temperature.shape[-1])
+    t2 = temperature.reshape(int(np.prod(lead)), temperature.shape[-1])  # also 0 levels
     z2 = np.broadcast_to(depth, temperature.shape).reshape(t2.shape)
     w2 = None if weights is None else np.broadcast_to(weights, temperature.shape).reshape(t2.shape)
     res = fit_arrays(z2, t2, model, weights=w2, **kw)

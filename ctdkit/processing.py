@@ -203,6 +203,35 @@ def median_mad(
     return _store_flags(ds, variable, dims, result, call)
 
 
+def stuck_value(
+    ds: xr.Dataset,
+    variable: str = "temperature",
+    *,
+    min_run: int = 10,
+    min_span: float = 5.0,
+    trailing: bool = True,
+) -> xr.Dataset:
+    """Flag runs of identical values, a stuck sensor or a broken wire (bit ``stuck_value``).
+
+    Parameters are those of :func:`ctdkit.qc.stuck_value_array` (with the
+    cast's depth).
+
+    Examples
+    --------
+    >>> import numpy as np, ctdkit
+    >>> z = np.arange(0.0, 30.0)
+    >>> ds = ctdkit.make_profile(depth=z, temperature=np.where(z < 20, 20 - 0.1 * z, -2.53))
+    >>> int(ctdkit.stuck_value(ds)["qc_flag"].astype(bool).sum())
+    10
+    """
+    values, depth, dims = _values(ds, variable)
+    result = _qc.stuck_value_array(
+        values, depth, min_run=min_run, min_span=min_span, trailing=trailing
+    )
+    call = f"stuck_value(min_run={min_run}, min_span={min_span}, trailing={trailing})"
+    return _store_flags(ds, variable, dims, result, call)
+
+
 def _flags_of(ds: xr.Dataset, variable: str) -> xr.DataArray:
     name = flag_name(variable)
     if name not in ds.variables:

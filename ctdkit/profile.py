@@ -447,20 +447,28 @@ def select_leg(
     if "leg" not in ds.variables:
         ds = split_legs(ds, min_span=min_span)
     directions = list(ds["leg_direction"].values)
+    labels = ds["leg"].values
+    where = ds.attrs.get("source_file", "cast")
     if isinstance(leg, str):
         check_choice(leg, "leg", ("down", "up"))
-        if leg not in directions:
-            where = ds.attrs.get("source_file", "cast")
+        # the first such leg with samples here (labels survive a subset of the samples)
+        present = [i for i, d in enumerate(directions) if d == leg and (labels == i).any()]
+        if not present:
             raise ValueError(
                 f"{where}: no {leg} leg (a leg spans at least min_span={min_span} m); "
                 f"legs found: {directions}"
             )
-        number = directions.index(leg)
+        number = present[0]
     else:
         number = int(leg)
         if not 0 <= number < len(directions):
             raise ValueError(f"leg must be in 0…{len(directions) - 1}; found {leg!r}")
-    mask = ds["leg"].values == number
+        if not (labels == number).any():
+            raise ValueError(
+                f"{where}: leg {number} has no samples here; found legs "
+                f"{sorted(set(labels[labels >= 0].tolist()))}"
+            )
+    mask = labels == number
     out = ds.isel({SAMPLE_DIM: np.flatnonzero(mask)}).drop_vars(["leg", "leg_direction"])
     out.attrs = {**out.attrs, "leg": number, "leg_direction": directions[number]}
     return add_history(out, f"select_leg({leg!r}) -> leg {number} ({directions[number]})")

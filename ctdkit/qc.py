@@ -13,6 +13,7 @@ bit    reason                set by
 8      ``gradient``          :func:`despike_array`: ``|dT/dZ| > max_dtdz``
 16     ``wild_edit``         :func:`wild_edit_array` (Sea-Bird Wild Edit, two passes)
 32     ``median_mad``        :func:`median_mad_array` (running median / MAD)
+64     ``stuck_value``       :func:`stuck_value_array` (a sensor stuck, a wire break)
 =====  ====================  ====================================================
 
 :func:`flag_attrs` gives the matching CF attributes (``flag_masks``,
@@ -55,6 +56,7 @@ __all__ = [
     "flag_attrs",
     "median_mad_array",
     "numba_available",
+    "stuck_value_array",
     "wild_edit_array",
 ]
 
@@ -66,6 +68,7 @@ FLAG_BITS: dict[str, int] = {
     "gradient": 8,
     "wild_edit": 16,
     "median_mad": 32,
+    "stuck_value": 64,
 }
 FLAG_DTYPE = np.uint8
 Engine = Literal["auto", "numba", "python"]
@@ -503,3 +506,94 @@ def median_mad_array(
         out = np.abs(r) > np.maximum(min_residual, n_mad * scale)
     flags = _missing(v) | np.where(out, FLAG_BITS["median_mad"], 0).astype(FLAG_DTYPE)
     return QCResult(flags, ("missing", "median_mad"))
+
+
+def stuck_value_array(
+    values: ArrayLike,
+    depth: ArrayLike | None = None,
+    *,
+    min_run: int = 10,
+    min_span: float = 5.0,
+    trailing: bool = True,
+    max_step: float = 0.5,
+) -> QCResult:
+    """Flag runs of identical values: a stuck sensor or a broken XBT wire.
+
+    Parameters
+    ----------
+    values : array_like
+        Samples in time order, shape ``(..., n)`` (e.g. temperature [°C]).
+    depth : array_like, optional
+        Depth of the samples [m], broadcastable to ``values``.
+    min_run : int, default 10
+        Fewest consecutive samples with exactly the same value that are flagged.
+    min_span : float, default 5.0
+        With ``depth``: the run must also cover this depth range [m] — water
+        does not keep a temperature to the last digit over metres while the
+        instrument moves through it, a dead sensor does.
+    trailing : bool, default True
+        Flag only the run that ends the record (a sensor that died, a wire that
+        broke).  A well-mixed layer read at 0.01 °C resolution (an XBT) can
+        repeat one value over tens of metres, so runs inside the record are
+        only flagged with ``trailing=False``.
+    max_step : float, default 0.5
+        With ``trailing``: the samples that lead into the final run by steps
+        larger than this (the thesis spike threshold, 0.5 °C) are flagged too —
+        the reading of a wire as it breaks.
+
+    Returns
+    -------
+    QCResult
+        Flags with reasons ``missing`` and ``stuck_value``.
+
+    Notes
+    -----
+    The Argo real-time "stuck value" test and the IOOS QARTOD "flat line" test
+    use the same idea.  A Sippican XBT whose wire breaks reports a constant
+    temperature (and resistance) from the break to the end of the record;
+    :func:`ctdkit.io.read_edf` applies this test to every file it reads.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.arange(0.0, 30.0)
+    >>> t = np.where(z < 20, 20 - 0.1 * z, -2.53)
+    >>> np.flatnonzero(stuck_value_array(t, z).flags).tolist()[:3]
+    [20, 21, 22]
+    """
+    v = as_float_array(values, "values", min_size=1)
+    if int(min_run) != min_run or min_run < 2:
+        raise ValueError(f"min_run must be an integer >= 2 [samples]; found {min_run!r}")
+    min_span = check_positive(min_span, "min_span", allow_zero=True)
+    z = None if depth is None else np.broadcast_to(as_float_array(depth, "depth"), v.shape)
+    flat = v.reshape(-1, v.shape[-1])
+    rows, n = flat.shape
+    same = np.zeros(flat.shape, dtype=bool)
+    same[:, 1:] = (flat[:, 1:] == flat[:, :-1]) & np.isfinite(flat[:, 1:])
+    start = ~same  # a new run starts at every sample not equal to the one before
+    run = np.cumsum(start.ravel()) - 1  # run id of every sample, rows never share a run
+    length = np.bincount(run)
+    stuck = length[run] >= int(min_run)
+    if z is not None and min_span > 0:
+        first = np.flatnonzero(start.ravel())
+        zf = z.reshape(-1)
+        with np.errstate(invalid="ignore"):
+            span = np.fmax.reduceat(zf, first) - np.fmin.reduceat(zf, first)
+        stuck &= span[run] >= min_span
+    stuck = stuck.reshape(rows, n)
+    if trailing:
+        # only the run holding the last finite sample of each row ...
+        fin = np.isfinite(flat)
+        last = np.where(fin.any(-1), n - 1 - np.argmax(fin[:, ::-1], axis=-1), 0)
+        runs = run.reshape(rows, n)
+        stuck &= runs == runs[np.arange(rows), last][:, None]
+        # ... and the samples that lead into it by large steps (the wire breaking)
+        max_step = check_positive(max_step, "max_step")
+        for r in np.flatnonzero(stuck.any(-1)):
+            k = int(np.argmax(stuck[r]))
+            while k >= 2 and abs(flat[r, k - 1] - flat[r, k - 2]) > max_step:
+                k -= 1
+                stuck[r, k] = True
+    out = stuck.reshape(v.shape)
+    flags = _missing(v) | np.where(out, FLAG_BITS["stuck_value"], 0).astype(FLAG_DTYPE)
+    return QCResult(flags, ("missing", "stuck_value"))

@@ -72,8 +72,8 @@ STATUS_MESSAGES = {
     "maximum (a <= 0)",
     5: "poor fit: RMSE {rmse:.3g} °C exceeds max_rmse={max_rmse} °C (the model does not "
     "describe this cast; too coarse or stepped?)",
-    6: "converged with the peak held at the binned gradient maximum: the model does not "
-    "fit this cast to its noise (stepped or curved), and the free peak was elsewhere",
+    6: "converged with the peak held at the binned gradient maximum (within half a bin): "
+    "the model does not fit this cast to its noise, so the free peak was not trusted",
 }
 _OK, _FEW, _FLAT, _NOCONV, _NOPEAK, _POOR, _HELD = 0, 1, 2, 3, 4, 5, 6
 #: Status codes that count as a successful fit.
@@ -1603,6 +1603,9 @@ def fit_arrays(
             f"{z.shape} and temperature {t.shape}"
         )
     z = np.broadcast_to(np.atleast_2d(z), t.shape)
+    if t.shape[-1] == 0:  # no level at all: one empty level, so every cast has too few points
+        t, z = np.full((t.shape[0], 1), np.nan), np.full((t.shape[0], 1), np.nan)
+        weights = None if weights is None else np.zeros((t.shape[0], 1))
     w = (
         np.ones_like(t)
         if weights is None
@@ -1917,6 +1920,9 @@ def thermocline_depth(
 
     t = as_float_array(temperature, "temperature")
     shape = t.shape[:-1]
+    if t.ndim == 0 or t.shape[-1] < 2:  # no pair of levels: no gradient
+        nan = np.full(shape, np.nan)
+        return nan, nan.copy()
     t2 = np.atleast_2d(t).reshape(-1, t.shape[-1])
     z2 = np.broadcast_to(as_float_array(depth, "depth"), t.shape).reshape(t2.shape)
     if spacing is not None:

@@ -44,9 +44,12 @@ def test_read_qc_write_read_loses_nothing(shared_data, tmp_path, rel):
     flagged = _qc_all(raw)
     # QC only adds flags: every raw variable, value and attribute is still there, unchanged
     added = set(flagged.variables) - set(raw.variables)
-    assert added == {"qc_flag"}, added
+    assert added | ({"qc_flag"} & set(raw.variables)) == {"qc_flag"}, added
     for name, var in raw.variables.items():
         assert flagged[name].dims == var.dims
+        if name == "qc_flag":  # flags set by the reader (XBT wire break) are kept
+            assert ((flagged[name].values & var.values) == var.values).all()
+            continue
         assert flagged.variables[name].equals(var), name
         _assert_kept(var.attrs, flagged[name].attrs, name)
     _assert_kept({k: v for k, v in raw.attrs.items() if k != "history"}, flagged.attrs, "attrs")

@@ -127,6 +127,20 @@ def test_split_legs_yoyo_and_mask():
         ctdkit.select_leg(ds, 5)
 
 
+def test_select_leg_on_a_subset_of_labelled_samples():
+    # the leg labels of split_legs survive a subset of the samples: "down" is the first
+    # down leg that has samples there, and a leg number without samples is an error
+    z = np.r_[np.linspace(0, 20, 41), np.linspace(19.5, 0, 40), np.linspace(0.5, 20, 40)]
+    legs = ctdkit.split_legs(ctdkit.make_profile(depth=z, temperature=20 - 0.2 * z))
+    part = legs.isel(sample=np.flatnonzero(legs["leg"].values >= 1))
+    down = ctdkit.select_leg(part, "down")
+    assert down.attrs["leg"] == 2 and down.sizes["sample"] == 40
+    with pytest.raises(ValueError, match="leg 0 has no samples here; found legs \\[1, 2\\]"):
+        ctdkit.select_leg(part, 0)
+    with pytest.raises(ValueError, match="no down leg"):
+        ctdkit.select_leg(legs.isel(sample=np.flatnonzero(legs["leg"].values == 1)), "down")
+
+
 def test_split_legs_ignores_single_garbage_scan():
     # BED0302-like: first scan reads 163.9 dbar, then a normal down/up cast
     z = np.r_[163.9, np.linspace(0.5, 50, 100), np.linspace(49.5, 0.5, 99)]

@@ -250,7 +250,7 @@ def test_dataset_flags_cf_attrs_history_and_combination():
     f = out["qc_flag"]
     assert f.dtype == np.uint8
     assert f.attrs["flag_meanings"].split() == list(qc.FLAG_BITS)
-    np.testing.assert_array_equal(f.attrs["flag_masks"], [1, 2, 4, 8, 16, 32])
+    np.testing.assert_array_equal(f.attrs["flag_masks"], [1, 2, 4, 8, 16, 32, 64])
     np.testing.assert_array_equal(f.attrs["flag_values"], f.attrs["flag_masks"])
     assert out["temperature"].attrs["ancillary_variables"] == "qc_flag"
     assert f"{idx.size} of {z.size} flagged" in out.attrs["history"]
@@ -300,3 +300,42 @@ def test_dataset_error_paths():
         ctdkit.clean(ctdkit.despike(ds), reasons=["spike"])
     with pytest.raises(TypeError, match="profile must be an xarray.Dataset"):
         ctdkit.despike(np.zeros(3))
+
+
+# --- stuck values (a dead sensor, an XBT wire break) -----------------------------------------
+
+
+def test_stuck_value_flags_the_trailing_run_and_its_lead_in():
+    z = np.arange(0.0, 60.0, 0.5)
+    t = 20.0 - 0.05 * z
+    t[:30] = 21.23  # a well-mixed layer read at 0.01 °C: identical, but inside the record
+    t[100] = 16.7  # the wire breaking ...
+    t[101:] = -2.53  # ... and the value it reports to the end
+    r = qc.stuck_value_array(t, z)
+    assert np.flatnonzero(r.flags).tolist() == list(range(100, z.size))
+    assert r.tests == ("missing", "stuck_value")
+    # inside runs only with trailing=False; too short or too shallow runs never
+    every = qc.stuck_value_array(t, z, trailing=False)
+    assert set(range(30)) <= set(np.flatnonzero(every.flags))
+    assert not qc.stuck_value_array(t, z, min_run=30).flags.any()
+    assert not qc.stuck_value_array(t, z * 0.01).flags.any()  # 0.2 m is a stationary probe
+    # rows are independent
+    both = qc.stuck_value_array(np.stack([t, 20.0 - 0.05 * z]), z)
+    assert not both.flags[1].any() and np.count_nonzero(both.flags[0]) == 20
+    with pytest.raises(ValueError, match="min_run must be an integer >= 2"):
+        qc.stuck_value_array(t, z, min_run=1)
+
+
+def test_xbt_wire_break_is_flagged_on_read(shared_data):
+    # MANIFEST: XBT.EDF wire break at 84.4 m, T pinned at -2.53 °C down to 460 m
+    ds = ctdkit.read(shared_data / "xbt" / "XBT.EDF")
+    bad = np.flatnonzero(ds["qc_flag"].values)
+    assert ds["depth"].values[bad[0]] == pytest.approx(83.77)  # 16.7 °C, the break itself
+    assert bad.tolist() == list(range(bad[0], ds.sizes["sample"]))
+    assert ctdkit.qc_summary(ds)["flags"]["stuck_value"] == 600
+    assert "stuck_value" in ds.attrs["history"]
+    # the fit no longer sees a 21 °C "thermocline" at the break: the warm layer at 8-15 m
+    fit = ctdkit.fit_thermocline(ds)
+    assert fit.success and 12.0 < fit.params["z_max_gradient"] < 13.5
+    # other readers add no flags
+    assert "qc_flag" not in ctdkit.read(shared_data / "ctd" / "ctd.cnv.gz").variables

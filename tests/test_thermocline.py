@@ -535,6 +535,21 @@ def test_a_gradient_that_does_not_peak_is_no_thermocline_peak():
     assert "does not peak there" in ctdkit.thermocline.STATUS_MESSAGES[4]
 
 
+def test_casts_without_levels_have_too_few_points():
+    # a cast with no level in water, alone or in a batch: too few points, never a traceback
+    assert fit_arrays(np.zeros((3, 0)), np.zeros((3, 0))).status.tolist() == [1, 1, 1]
+    zt, g = thermocline_depth(np.zeros((2, 0)), np.zeros((2, 0)))
+    assert zt.shape == (2,) and np.isnan(zt).all() and np.isnan(g).all()
+    assert np.isnan(thermocline_depth([1.0], [20.0])[0])
+    air = ctdkit.make_profile(depth=[-1.0, -0.5], temperature=[20.0, 20.0], latitude=45.0)
+    fit = fit_thermocline(air)
+    assert not fit.success and fit.message.startswith("too few points: 0 valid levels")
+    z = np.arange(60.0)
+    water = ctdkit.make_profile(depth=z, temperature=20 - 5 * np.tanh((z - 20) / 3), latitude=45.0)
+    both = fit_thermocline(ctdkit.stack_casts([air, water]))
+    assert both.success.tolist() == [False, True]
+
+
 def test_width_pairs_and_starts():
     from ctdkit.thermocline import _width_pairs
 

@@ -38,9 +38,11 @@ def run(args: argparse.Namespace) -> int:
     summary = fit.summary()
     messages = np.atleast_1d(np.asarray(fit.message, dtype=object))
     for i, (ok, msg) in enumerate(zip(np.atleast_1d(fit.success), messages, strict=True)):
+        where = f"cast {i}: " if fit.is_batch else ""
         if not ok:
-            where = f"cast {i}: " if fit.is_batch else ""
             print(f"ctdkit fit: warning: {where}{msg}", file=sys.stderr)
+        elif msg != "converged":  # a success with a remark (the peak held)
+            print(f"ctdkit fit: note: {where}{msg}", file=sys.stderr)
     if args.out or args.plot:
         out = fitted_dataset(ds, fit)
     if args.out:

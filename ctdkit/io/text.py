@@ -304,7 +304,10 @@ def read_edf(path: PathLike) -> xr.Dataset:
     -------
     xarray.Dataset
         A raw cast with ``temperature``, ``depth``, ``time`` (launch time +
-        elapsed seconds) and the other fields under sanitized names.
+        elapsed seconds) and the other fields under sanitized names.  When the
+        wire broke, the constant temperature it reports from the break to the
+        end is flagged (``qc_flag``, bit ``stuck_value``, see
+        :func:`ctdkit.stuck_value`); nothing is removed.
     """
     text, _ = read_text(path)
     lines = text.splitlines()
@@ -345,7 +348,7 @@ def read_edf(path: PathLike) -> xr.Dataset:
     extra = {("elapsed_time" if k == "time" else k): v for k, v in cols.items()}
     lat = _parse_lat_lon(meta.pop("latitude", ""), "N", "S")
     lon = _parse_lat_lon(meta.pop("longitude", ""), "E", "W")
-    return finish_cast(
+    ds = finish_cast(
         core,
         extra=extra,
         time=time,
@@ -357,3 +360,7 @@ def read_edf(path: PathLike) -> xr.Dataset:
         attrs=meta,
         history=[f"read_edf: {len(table)} samples, launch date read as MM/DD/YYYY"],
     )
+    from ctdkit.processing import stuck_value  # the QC layer, lazily: a wire break
+
+    flagged = stuck_value(ds)
+    return flagged if flagged["qc_flag"].values.any() else ds
