@@ -1151,7 +1151,7 @@ def _lm(
 MISFIT = 2.0
 #: A held peak stays within this many bins (1 m, or the level spacing when coarser)
 #: of the binned gradient maximum.
-HOLD = 0.5
+HOLD = 1.0
 
 
 def _hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):

@@ -507,23 +507,33 @@ def test_smooth_noisy_thermoclines_have_no_steps_and_no_held_peaks():
     assert (fit.status == 6).sum() == 0  # fits to the noise are never held
 
 
-@given(st.floats(0.3, 1.5), st.floats(25.0, 60.0), st.integers(0, 2**31))
-@settings(max_examples=15, deadline=None)
-def test_held_peak_stays_by_the_binned_maximum(dt, z0, seed):
-    # any cast: a held fit (status 6) has its peak within half a bin of Guess.z_anchor and
-    # an RMSE within 10 % of the free fit's; anchor=None never holds
+def test_held_peaks_stay_by_the_binned_maximum():
+    # random staircases (3-5 sharp steps 1-3 m apart over a linear deep gradient): about a
+    # quarter are held; a held fit (status 6) has its peak within one bin of
+    # Guess.z_anchor and an RMSE within 10 % of the free fit's; the others are the free
+    # fit unchanged; anchor=None never holds
     z = np.arange(0.0, 90.0, 0.5)
-    rng = np.random.default_rng(seed)
-    t = _steps(z, (z0, 3.0, 3.0), (z0 - 6.0, dt, 0.2), (z0 + 5.0, dt, 0.2))
-    t = t + rng.normal(0.0, 0.003, z.size)
+    rng = np.random.default_rng(0)
+    casts = []
+    for _ in range(60):
+        k, z0 = rng.integers(3, 6), rng.uniform(25, 45)
+        gaps = rng.uniform(1.0, 3.0, k)
+        t = 20 - rng.uniform(0.02, 0.1) * np.clip(z - z0, 0, 30)
+        for j in range(k):
+            h = rng.uniform(0.05, 0.2)
+            t = t - rng.uniform(0.3, 0.8) / 2 * (1 + np.tanh((z - z0 - gaps[: j + 1].sum()) / h))
+        casts.append(t + rng.normal(0.0, 0.003, z.size))
+    t = np.stack(casts)
     held, free = fit_arrays(z, t), fit_arrays(z, t, anchor=None)
     assert not (free.status == 6).any()
-    if held.status[0] == 6:
-        za = initial_guess(z, t).z_anchor[0]
-        assert abs(held.values[0, held.names.index("z_max_gradient")] - za) <= 0.5 + 1e-9
-        assert held.rmse[0] <= 1.1 * free.rmse[0] + 1e-12
-    else:
-        np.testing.assert_array_equal(held.values, free.values)
+    h = held.status == 6
+    assert 8 <= h.sum() <= 20, h.sum()
+    i = held.names.index("z_max_gradient")
+    za = initial_guess(z, t).z_anchor
+    assert (np.abs(held.values[h, i] - za[h]) <= 1.0 + 1e-9).all()
+    assert (held.rmse[h] <= 1.1 * free.rmse[h] + 1e-12).all()
+    assert (np.abs(free.values[h, i] - za[h]) > 1.0).all()  # held only when away
+    np.testing.assert_array_equal(held.values[~h], free.values[~h])
 
 
 def test_a_gradient_that_does_not_peak_is_no_thermocline_peak():
@@ -588,6 +598,7 @@ def _read(shared_data, rel):
 REAL_CASTS = [
     ("ctd/CTD_with_sigma_e00.cnv", "temperature"),  # -0.63 °C/m at 42 m, three steps
     ("ctd/CTD-spiked-unfiltered.cnv.bz2", "temperature"),  # -0.74 °C/m at 60 m, 24 Hz
+    ("ctd/small.cnv.bz2", "temperature"),  # -0.54 °C/m at 12 m, sharp onset at 10.5-11 m
     ("ctd/ctd.cnv.gz", "temperature"),  # -1.61 °C/m at 5 m
     ("ctd/BED0302.CNV", "temperature"),  # same cast untrimmed, garbage first scan
     ("ctd/dPIRX010.cnv", "temperature_2"),  # -1.08 °C/m at 70 m, second step at 59-61 m
@@ -644,7 +655,7 @@ def test_real_cast_held_peak(shared_data):
     # each), the 1 m-binned maximum at 41 m.  The free least-squares peak is at 42.6 m
     # with a standard error of 6.9 m: the RMSE hardly depends on where the peak is, and the
     # residuals (0.089 °C) are 9 times the noise of the cast, so the fit is refitted with
-    # the peak held within half a metre of the binned maximum, for 1 % more RMSE.
+    # the peak held within one bin (1 m) of the binned maximum, for 2 % more RMSE.
     ds = _read(shared_data, "ctd/CTD_with_sigma_e00.cnv")
     free = fit_thermocline(ds, anchor=None)
     assert free.success and free.message == "converged"
@@ -654,7 +665,7 @@ def test_real_cast_held_peak(shared_data):
     assert fit.success and fit.message.startswith("converged with the peak held")
     z_anchor = initial_guess(ds["depth"].values, ds["temperature"].values).z_anchor[0]
     assert z_anchor == pytest.approx(41.0)
-    assert abs(fit.params["z_max_gradient"] - z_anchor) <= 0.5
+    assert abs(fit.params["z_max_gradient"] - z_anchor) <= 1.0
     assert free.rmse < fit.rmse <= 1.1 * free.rmse
     # restarts: the single start stops in a worse minimum
     one = fit_thermocline(ds, starts=(1.0,), anchor=None)
@@ -664,13 +675,14 @@ def test_real_cast_held_peak(shared_data):
 
 def test_real_casts_the_model_does_not_meet(shared_data):
     # Measured and documented (docs/user/50_thermocline.rst), not targets.
-    # small.cnv.bz2: a sharp onset at 10.5-11 m then a long tail; the 1 m-binned maximum
-    # is 12.0 m (the 0.5 m one 11.5 m), the fitted peak 10.9 m sits on the onset.
-    ds = _read(shared_data, "ctd/small.cnv.bz2")
-    fit = fit_thermocline(ds)
-    assert fit.success and fit.rmse < 0.05
-    assert fit.params["z_max_gradient"] == pytest.approx(10.85, abs=0.1)
-    assert _reference(ds, "temperature") == 12.0
+    # p5420304 up cast: levels 1.5 m apart; the fitted peak 34.7 m is 1.3 m above the
+    # 1 m-binned maximum (36.0 m), within a level spacing, so it is not held
+    ds = _read(shared_data, "glider/p5420304.nc")
+    up = ctdkit.select_leg(ds, "up")
+    fit = fit_thermocline(up)
+    assert fit.success and fit.message == "converged" and fit.rmse < 0.05
+    assert fit.params["z_max_gradient"] == pytest.approx(34.7, abs=0.1)
+    assert _reference(up, "temperature") == 36.0
     # D4902337 (2 dbar Argo): two steps (20-22 m and 38-44 m) and a near-surface
     # artefact that holds the 1 m-binned maximum (2 m); RMSE 0.22 °C over the 17-43 m window
     ds = _read(shared_data, "argo/D4902337_219.nc")
