@@ -58,7 +58,7 @@ def bench_batch(n: int) -> None:
     variants = {
         "default (adaptive multi-start)": {},
         "one start": {"starts": (1.0,)},
-        "every start (25 width pairs) for every cast": {"restart": None},
+        "every start (25 width pairs) for every cast": {"restart": None, "chunk_size": 400},
     }
     batched = {}
     for label, kw in variants.items():

@@ -820,12 +820,13 @@ def _guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
     # gradient (:func:`thermocline_depth`); its peak is that of the smoothed gradient
     # over the step (robust to spikes): the levels around it above half the largest
     # smoothed gradient, or within a bin of it
-    p, zpk = _step_peak(zq, tq, fill, dz)
-    rows = np.arange(n)
-    gmax = np.where(ok, fill[rows, p], np.nan)
     with np.errstate(invalid="ignore"):
         # background gradient: median over the column (levels without data count as 0)
         bg = np.median(np.where(np.isfinite(gs), gs, 0.0), axis=-1) if n else np.zeros(0)
+    p, zpk = _step_peak(zq, tq, fill, bg, dz)
+    rows = np.arange(n)
+    gmax = np.where(ok, fill[rows, p], np.nan)
+    with np.errstate(invalid="ignore"):
         thr = bg + 0.5 * (gmax - bg)
         low = ~(gs >= thr[:, None])  # NaN counts as low
     j = np.arange(q)[None, :]
@@ -886,7 +887,7 @@ def _guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
     )
 
 
-def _step_peak(zq, tq, fill, dz) -> tuple[np.ndarray, FloatArray]:
+def _step_peak(zq, tq, fill, bg, dz) -> tuple[np.ndarray, FloatArray]:
     """Grid index of the smoothed-gradient peak of the step holding the binned maximum."""
     n, q = fill.shape
     rows = np.arange(n)
@@ -896,7 +897,6 @@ def _step_peak(zq, tq, fill, dz) -> tuple[np.ndarray, FloatArray]:
     k = np.argmin(np.abs(zq - np.where(ok, zpk, 0.0)[:, None]), axis=-1)
     top = np.max(fill, axis=-1, initial=-np.inf)
     with np.errstate(invalid="ignore"):
-        bg = np.median(np.where(np.isfinite(fill), fill, 0.0), axis=-1) if q else np.zeros(n)
         high = fill >= (bg + 0.5 * (top - bg))[:, None]
     j = np.arange(q)[None, :]
     lo = np.where(~high & (j < k[:, None]), j, -1).max(axis=-1, initial=-1)
