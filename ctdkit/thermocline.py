@@ -72,7 +72,7 @@ STATUS_MESSAGES = {
     "maximum (a <= 0)",
     5: "poor fit: RMSE {rmse:.3g} °C exceeds max_rmse={max_rmse} °C (the model does not "
     "describe this cast; too coarse or stepped?)",
-    6: "converged with the peak held at the binned gradient maximum (within half a bin): "
+    6: "converged with the peak held at the binned gradient maximum (within one bin): "
     "the model does not fit this cast to its noise, so the free peak was not trusted",
 }
 _OK, _FEW, _FLAT, _NOCONV, _NOPEAK, _POOR, _HELD = 0, 1, 2, 3, 4, 5, 6
@@ -1505,25 +1505,32 @@ def fit_arrays(
         Fit only the levels within ``window`` thermocline thicknesses (plus
         eight level spacings) above the top and below the bottom of the
         thermocline found in the data (:func:`initial_guess`): the layers are
-        linear only near the thermocline; ``None`` uses the whole cast.
+        linear only near the thermocline; ``None`` uses the whole cast.  In a
+        staircase the window also stops at the gradient minimum before a
+        neighbouring step (``Guess.step_top``/``step_bottom``) when that leaves
+        ``min_points`` levels; not with a robust ``loss`` (spikes cannot be
+        told from fine structure).
     starts : tuple of float, default (1.0, 0.5, 2.0, 0.25, 4.0)
-        Multi-start: the guessed thermocline widths are scaled by each factor
-        and the lowest-cost fit is kept.  The first start is fitted for every
-        cast; the others (in one batch) only for the casts that need them, see
-        ``restart``.  ``(1.0,)`` fits one start.
+        Multi-start: the guessed upper and lower thermocline widths are scaled
+        by every pair of these factors (25 starts for five factors) and the
+        lowest-cost fit is kept.  The first pair ``(starts[0], starts[0])`` is
+        fitted for every cast; the others (in one batch) only for the casts
+        that need them, see ``restart``.  ``(1.0,)`` fits one start.
     restart : float or None, default 2.0
         Run the further ``starts`` for a cast when the RMSE of its first fit
-        exceeds ``restart`` times the noise of its data in the fit window
+        exceeds ``restart`` times the noise of the cast (``Guess.noise``, all its
+        levels; the fit window's when the cast has fewer than three)
         (1.4826·median|Δ²T|/√6, robust to the thermocline itself); a smooth
         cast that fits to its noise costs one start, a stepped or spiky one
         gets every start.  ``None`` runs every start for every cast.
     anchor : float or None, default 0.1
         When the fit of a cast leaves residuals above twice its noise (the
         model does not describe it: a staircase, a curved layer) and its peak is
-        more than half a bin from the maximum of the binned gradient
-        (``Guess.z_anchor``, 1 m bins), the cast is fitted again with the peak
-        held within half a bin (0.5 m, or half the level spacing when coarser)
-        of that maximum; the held fit is kept if its RMSE exceeds the free one
+        more than one bin (1 m, or the level spacing when coarser) from the
+        maximum of the binned gradient (``Guess.z_anchor``), the cast is fitted
+        again with the peak held within one bin of that maximum (:data:`HOLD`,
+        the resolution of a binned maximum: the midpoint of a pair of bins);
+        the held fit is kept if its RMSE exceeds the free one
         by at most this fraction (status 6, a success).  On such casts the
         least-squares peak is set by the misfit, not by the data (the RMSE is
         nearly flat across the steps), and the observed maximum is the better
