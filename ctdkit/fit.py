@@ -32,6 +32,7 @@ from ctdkit.thermocline import (
     DERIVED,
     STATUS_MESSAGES,
     ModelName,
+    _need,
     _succeeded,
     fit_arrays,
     get_model,
@@ -450,7 +451,7 @@ def fit_thermocline(
             cast_coord = np.arange(t.shape[0])
     values, stderr, rmse, n, status, dtv = vals
     names = mdl.params + tuple(d for d in DERIVED if d not in mdl.params)
-    need = 2 * (4 if mdl.linear else len(mdl.params)) + 2 if min_points is None else min_points
+    need = _need(mdl, min_points)
     msg = _messages(
         status,
         n,

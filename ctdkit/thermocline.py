@@ -1003,6 +1003,11 @@ def _names(model: ThermoclineModel) -> tuple[str, ...]:
     return model.params + tuple(d for d in DERIVED if d not in model.params)
 
 
+def _need(model: ThermoclineModel, min_points: int | None) -> int:
+    """Fewest valid levels a fit window must hold: two per parameter unless given."""
+    return 2 * (4 if model.linear else len(model.params)) if min_points is None else int(min_points)
+
+
 def _window(zs, g: Guess, depth_range, window, need=0, steps=True) -> tuple[FloatArray, ...]:
     zlo = np.nanmin(np.where(np.isfinite(zs), zs, np.nan), axis=-1, initial=np.inf)
     zhi = np.nanmax(np.where(np.isfinite(zs), zs, -np.inf), axis=-1, initial=-np.inf)
@@ -1539,7 +1544,8 @@ def fit_arrays(
         Thermocline top and bottom for the ``three-parameter`` fit window [m];
         default from :func:`initial_guess`.
     min_points : int, optional
-        Fewest valid levels in the window; default ``2·p + 2`` for ``p`` parameters.
+        Fewest valid levels in the window; default ``2·p`` (two per parameter)
+        for ``p`` parameters (14 for the six-parameter model).
     min_delta_t : float, default 0.5
         A cast whose temperature drop across its strongest gradient (between the
         half-height points) is below this [°C] has no thermocline.
@@ -1708,8 +1714,7 @@ def _fit_block(
     ws = np.take_along_axis(w, order, axis=-1)
     nvalid = valid.sum(-1)
     g = _guess_sorted(zs, ts, nvalid)
-    p = 4 if mdl.linear else len(mdl.params)
-    need = 2 * p + 2 if min_points is None else int(min_points)
+    need = _need(mdl, min_points)
     # with a robust loss the cast is spiky: fine structure is not told from spikes
     zlo, zhi = _window(zs, g, depth_range, window, need, steps=loss == "linear")
     with np.errstate(invalid="ignore"):

@@ -684,11 +684,12 @@ def test_real_casts_the_model_does_not_meet(shared_data):
     assert fit.params["z_max_gradient"] == pytest.approx(34.7, abs=0.1)
     assert _reference(up, "temperature") == 36.0
     # D4902337 (2 dbar Argo): two steps (20-22 m and 38-44 m) and a near-surface
-    # artefact that holds the 1 m-binned maximum (2 m); RMSE 0.22 °C over the 17-43 m window
+    # artefact that holds the 1 m-binned maximum (2 m; MANIFEST: "below 5 m -0.57 at
+    # 21.5 m"); the window of the upper step (7-33 m, 14 levels) fits it to 0.052 °C
     ds = _read(shared_data, "argo/D4902337_219.nc")
     fit = fit_thermocline(ds)
-    assert fit.success[0] and 0.2 < fit.rmse[0] < 0.25
-    assert 19.0 < fit.params["z_max_gradient"][0] < 21.0
+    assert fit.success[0] and fit.rmse[0] < 0.06 and fit.n[0] == 14
+    assert 20.0 < fit.params["z_max_gradient"][0] < 21.0
     assert _reference(ds.isel(cast=0), "temperature") == 2.0
 
 
@@ -708,7 +709,7 @@ def test_real_argo_cast_is_too_coarse(shared_data):
     assert fit_thermocline(ds, max_rmse=None).success[0]
     top = fit_thermocline(ds, depth_range=(0.0, 60.0), window=None)
     assert not top.success[0]
-    assert top.message[0] == "too few points: 7 valid levels in the fit window, need at least 16"
+    assert top.message[0] == "too few points: 7 valid levels in the fit window, need at least 14"
 
 
 def test_real_cast_without_thermocline(shared_data):
