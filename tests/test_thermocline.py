@@ -729,6 +729,15 @@ def test_cli_json_keys(run_cli, model):
     assert out["success"] is True
 
 
+def test_cli_notes_a_held_peak(run_cli, shared_data):
+    proc = run_cli("fit", shared_data / "ctd/CTD_with_sigma_e00.cnv", "--json")
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["success"] is True and abs(out["z_max_gradient"] - 41.0) <= 1.0
+    assert "ctdkit fit: note: converged with the peak held" in proc.stderr
+    assert "warning" not in proc.stderr
+
+
 def test_cli_plot_out_and_failure(run_cli, shared_data, tmp_path):
     png, nc = tmp_path / "fit.png", tmp_path / "fit.nc"
     proc = run_cli("fit", "--profile", "tanh", "--model", "tanh", "--plot", png, "--out", nc)
