@@ -68,8 +68,8 @@ STATUS_MESSAGES = {
     3: "did not converge in {max_iter} iterations",
     4: "no maximum gradient inside the thermocline: the fitted peak lies outside "
     "[z_top, z_bottom], the six-parameter gradient does not peak there (max_gradient "
-    "between gradient_above and gradient_below) or the quadratic gradient has no "
-    "maximum (a <= 0)",
+    "not above both gradient_above and gradient_below) or the quadratic gradient has "
+    "no maximum (a <= 0)",
     5: "poor fit: RMSE {rmse:.3g} °C exceeds max_rmse={max_rmse} °C (the model does not "
     "describe this cast; too coarse or stepped?)",
     6: "converged with the peak held at the binned gradient maximum (within one bin): "
@@ -1616,6 +1616,13 @@ def fit_arrays(
             f"{z.shape} and temperature {t.shape}"
         )
     z = np.broadcast_to(np.atleast_2d(z), t.shape)
+    with np.errstate(invalid="ignore"):
+        zmax = np.nanmax(np.where(np.isfinite(z), z, np.nan)) if np.isfinite(z).any() else 0.0
+    if zmax <= 0 and (np.nan_to_num(z) < 0).any():
+        raise ValueError(
+            f"depth must be positive down [m]; found every depth <= 0 (deepest {zmax + 0.0:g} m): "
+            "pass -z for heights"
+        )
     if t.shape[-1] == 0:  # no level at all: one empty level, so every cast has too few points
         t, z = np.full((t.shape[0], 1), np.nan), np.full((t.shape[0], 1), np.nan)
         weights = None if weights is None else np.zeros((t.shape[0], 1))
@@ -1782,9 +1789,9 @@ def _fit_block(
             with np.errstate(invalid="ignore"):
                 ok = (val[:, i_t] < zm) & (zm < val[:, i_b])
                 if mdl.name == "six-parameter":
-                    # the gradient must peak at z_max (or dip, for an inversion)
+                    # the gradient must peak at z_max
                     ga, gm, gb = (val[:, names.index(k)] for k in mdl.params[1:4])
-                    ok &= (gm - ga) * (gm - gb) > 0
+                    ok &= (gm > ga) & (gm > gb)
         st = np.where((st == _OK) & ~ok, _NOPEAK, st)
         st = np.where((st == _OK) & held, _HELD, st)
         status[go] = st
@@ -1947,6 +1954,9 @@ def thermocline_depth(
     else:
         zb, tb = z2, t2
     zs, ts, valid = _sort_rows(zb, tb)
+    if zs.shape[-1] < 2:  # one bin: no gradient
+        nan = np.full(shape, np.nan)
+        return nan, nan.copy()
     with np.errstate(invalid="ignore", divide="ignore"):
         g = -(ts[:, 1:] - ts[:, :-1]) / (zs[:, 1:] - zs[:, :-1])
     fill = np.where(np.isfinite(g), g, -np.inf)

@@ -361,8 +361,9 @@ def test_robust_loss_resists_spikes():
     spiky = t.copy()
     spiky[[30, 41, 47, 52, 60]] += np.array([2.0, -1.5, 1.0, 2.5, -2.0])
     plain = fit_thermocline(z, spiky, max_rmse=None)
+    # least squares is dragged by the spikes: off by more than 0.3 m, or no peak at all
     err_plain = abs(plain.params["z_max_gradient"] - 22.0)
-    assert err_plain > 0.3
+    assert err_plain > 0.3 or plain.message.startswith("no maximum gradient inside")
     for loss, tol in (("soft_l1", 0.15), ("huber", 0.25), ("cauchy", 0.01)):
         robust = fit_thermocline(z, spiky, loss=loss, f_scale=0.02)
         assert abs(robust.params["z_max_gradient"] - 22.0) < tol, loss

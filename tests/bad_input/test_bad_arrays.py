@@ -196,6 +196,16 @@ def test_fit_bad_inputs():
     t = (20 - 10 / (1 + np.exp(-(z - 20) / 2))).astype(np.float32)
     ok = fit_thermocline(z.astype(np.float32), t)
     assert ok.success and ok.params["z_max_gradient"] == pytest.approx(20.0, abs=1e-3)
+    # heights instead of depths: a clear error, not "no thermocline"
+    with pytest.raises(
+        ValueError,
+        match=r"depth must be positive down \[m\]; found every "
+        r"depth <= 0 \(deepest 0 m\)",
+    ):
+        fit_thermocline(-z, t)
+    # a cast spanning less than one 1 m bin: no traceback from inside numpy
+    assert isinstance(fit_thermocline(z * 1e-4, t).message, str)
+    assert np.isnan(ctdkit.thermocline_depth(z * 1e-4, t)[0])
 
 
 def test_esc_bad_inputs():
