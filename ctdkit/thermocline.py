@@ -1159,6 +1159,26 @@ MISFIT = 2.0
 HOLD = 1.0
 
 
+def _has_peak(model: ThermoclineModel, val: FloatArray) -> np.ndarray:
+    """Rows of fitted values (:func:`_names` columns) whose gradient peaks inside the thermocline.
+
+    ``z_top < z_max_gradient < z_bottom`` (the three-layer model takes its peak from
+    the cubic later), and for the six-parameter model ``max_gradient`` above both
+    layer gradients.
+    """
+    if model.name == "three-layer":
+        return np.ones(val.shape[0], dtype=bool)
+    names = _names(model)
+    col = {k: val[:, names.index(k)] for k in names}
+    with np.errstate(invalid="ignore"):
+        ok = (col["z_top"] < col["z_max_gradient"]) & (col["z_max_gradient"] < col["z_bottom"])
+        if model.name == "six-parameter":
+            ok &= (col["max_gradient"] > col["gradient_above"]) & (
+                col["max_gradient"] > col["gradient_below"]
+            )
+    return ok
+
+
 def _hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
     """Refit the casts whose free fit is misfit-dominated with the peak held at ``g.z_anchor``."""
     val, se, rss, conv, it = free
@@ -1199,7 +1219,7 @@ def _hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free)
         peak=(a - h[idx], a + h[idx]),
     )
     with np.errstate(invalid="ignore"):
-        take = c2 & (r2 <= (1.0 + anchor) ** 2 * rss[idx])
+        take = c2 & (r2 <= (1.0 + anchor) ** 2 * rss[idx]) & _has_peak(model, v2)
     it = it.copy()
     it[idx] += i2
     val, se, rss, conv = val.copy(), se.copy(), rss.copy(), conv.copy()
@@ -1782,17 +1802,7 @@ def _fit_block(
         st = np.where(conv, _OK, _NOCONV)
         i_t, i_b = names.index("z_top"), names.index("z_bottom")
         i_m = names.index("z_max_gradient")
-        zm = val[:, i_m]
-        if mdl.name == "three-layer":
-            ok = np.ones(go.size, dtype=bool)
-        else:
-            with np.errstate(invalid="ignore"):
-                ok = (val[:, i_t] < zm) & (zm < val[:, i_b])
-                if mdl.name == "six-parameter":
-                    # the gradient must peak at z_max
-                    ga, gm, gb = (val[:, names.index(k)] for k in mdl.params[1:4])
-                    ok &= (gm > ga) & (gm > gb)
-        st = np.where((st == _OK) & ~ok, _NOPEAK, st)
+        st = np.where((st == _OK) & ~_has_peak(mdl, val), _NOPEAK, st)
         st = np.where((st == _OK) & held, _HELD, st)
         status[go] = st
         if mdl.name == "three-layer":
