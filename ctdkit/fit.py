@@ -333,8 +333,10 @@ def fit_thermocline(
     data : xarray.Dataset or array_like
         A cast or a stack of casts following :mod:`ctdkit.profile` — raw
         (dimension ``sample``: the down leg is selected with
-        :func:`~ctdkit.profile.select_leg` when there is one and bin-averaged
-        every ``bin_size`` metres, per cast), or binned (dimension ``depth``),
+        :func:`~ctdkit.profile.select_leg` when there is one, samples above the
+        surface are left out, and it is bin-averaged every ``bin_size`` metres,
+        per cast — unless its samples are already levels a bin apart or more,
+        which are kept as they are), or binned (dimension ``depth``),
         with an optional leading ``cast`` dimension; may be dask-backed (fitted
         chunk by chunk along ``cast``, which must hold the whole ``depth`` axis
         in one chunk).  Or the depths [m, positive down], shape ``(n_levels,)``
