@@ -251,14 +251,10 @@ def _prepare_raw(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
     if depth.ndim == 1 and bool((depth.values < 0).any()):
         ds = ds.isel({depth.dims[0]: ~(depth.values < 0)})
     z = ds["depth"].values
-    zf = z[np.isfinite(z)]
-    if ds["depth"].ndim == 1 and zf.size <= 1:
-        # no water column (nothing in water, or one sample): no level, "too few points"
-        dim = ds["depth"].dims[0]
-        return ds.isel({dim: np.isfinite(z)}).swap_dims({dim: DEPTH_DIM})
-    if ds["depth"].ndim == 1 and bool((np.diff(zf) >= bin_size).all()):
+    if ds["depth"].ndim == 1 and bool((np.diff(z[np.isfinite(z)]) >= bin_size).all()):
         # already levels at least a bin apart (a binned .cnv, an Argo profile): no
-        # sample would share a bin, so keep the levels rather than snap them to centres
+        # sample would share a bin, so keep the levels rather than snap them to centres;
+        # also no sample or one in water (no level: "too few points")
         dim = ds["depth"].dims[0]
         return ds.isel({dim: np.isfinite(z)}).swap_dims({dim: DEPTH_DIM})
     return bin_average(ds, bin_size)

@@ -565,6 +565,7 @@ def stuck_value_array(
     if int(min_run) != min_run or min_run < 2:
         raise ValueError(f"min_run must be an integer >= 2 [samples]; found {min_run!r}")
     min_span = check_positive(min_span, "min_span", allow_zero=True)
+    max_step = check_positive(max_step, "max_step")
     z = None if depth is None else np.broadcast_to(as_float_array(depth, "depth"), v.shape)
     flat = v.reshape(-1, v.shape[-1])
     rows, n = flat.shape
@@ -588,7 +589,6 @@ def stuck_value_array(
         runs = run.reshape(rows, n)
         stuck &= runs == runs[np.arange(rows), last][:, None]
         # ... and the samples that lead into it by large steps (the wire breaking)
-        max_step = check_positive(max_step, "max_step")
         for r in np.flatnonzero(stuck.any(-1)):
             k = int(np.argmax(stuck[r]))
             while k >= 2 and abs(flat[r, k - 1] - flat[r, k - 2]) > max_step:

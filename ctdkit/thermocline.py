@@ -829,9 +829,7 @@ def _guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
     with np.errstate(invalid="ignore"):
         thr = bg + 0.5 * (gmax - bg)
         low = ~(gs >= thr[:, None])  # NaN counts as low
-    j = np.arange(q)[None, :]
-    up = np.where(low & (j < p[:, None]), j, -1).max(axis=-1)
-    dn = np.where(low & (j > p[:, None]), j, q).min(axis=-1)
+    up, dn = _nearest(low, p)
 
     def crossing(k: np.ndarray, side: int) -> FloatArray:
         # linear interpolation of the threshold crossing between k and its neighbour
@@ -887,6 +885,15 @@ def _guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
     )
 
 
+def _nearest(mask: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per row, the nearest index above and below ``k`` where ``mask`` holds (−1 / q if none)."""
+    q = mask.shape[-1]
+    j = np.arange(q)[None, :]
+    above = np.where(mask & (j < k[:, None]), j, -1).max(axis=-1, initial=-1)
+    below = np.where(mask & (j > k[:, None]), j, q).min(axis=-1, initial=q)
+    return above, below
+
+
 def _step_peak(zq, tq, fill, bg, dz) -> tuple[np.ndarray, FloatArray]:
     """Grid index of the smoothed-gradient peak of the step holding the binned maximum."""
     n, q = fill.shape
@@ -899,8 +906,7 @@ def _step_peak(zq, tq, fill, bg, dz) -> tuple[np.ndarray, FloatArray]:
     with np.errstate(invalid="ignore"):
         high = fill >= (bg + 0.5 * (top - bg))[:, None]
     j = np.arange(q)[None, :]
-    lo = np.where(~high & (j < k[:, None]), j, -1).max(axis=-1, initial=-1)
-    hi = np.where(~high & (j > k[:, None]), j, q).min(axis=-1, initial=q)
+    lo, hi = _nearest(~high, k)
     step = (j > lo[:, None]) & (j < hi[:, None]) & high[rows, k][:, None]
     near = np.abs(zq - zq[rows, k][:, None]) <= np.maximum(dz, 1.0)[:, None]
     p = np.argmax(np.where(step | near, fill, -np.inf), axis=-1)
@@ -1195,7 +1201,7 @@ def _hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free)
     idx = np.flatnonzero(misfit & away & np.isfinite(za))
     if not idx.size:
         return val, se, rss, conv, it, held
-    sub = Guess(*(np.asarray(getattr(g, f))[idx] for f in Guess.__dataclass_fields__))
+    sub = _take(g, idx)
     a = za[idx]
     sub = Guess(
         **{
@@ -1275,6 +1281,11 @@ def _width_pairs(starts) -> tuple[tuple[float, float], ...]:
     return ((f[0], f[0]), *((a, b) for a in f for b in f if (a, b) != (f[0], f[0])))
 
 
+def _take(g: Guess, rows: np.ndarray) -> Guess:
+    """The guess of some casts only."""
+    return Guess(*(np.asarray(getattr(g, f))[rows] for f in Guess.__dataclass_fields__))
+
+
 def _cast_noise(g: Guess, t: FloatArray, w: FloatArray) -> FloatArray:
     """The noise of each whole cast, else (fewer than 3 levels) of its fit window."""
     return np.where(np.isfinite(g.noise), g.noise, _noise(t, w))
@@ -1319,7 +1330,7 @@ def _nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None
                 again = np.flatnonzero(~(ms <= (restart * _cast_noise(g, t, w)) ** 2))
         if again.size:
             k = len(starts) - 1
-            sub = Guess(*(np.asarray(getattr(g, f))[again] for f in Guess.__dataclass_fields__))
+            sub = _take(g, again)
 
             def rep(x):
                 return np.concatenate([x[again]] * k)
@@ -1774,7 +1785,7 @@ def _fit_block(
     iters = np.zeros(n, dtype=np.int64)
     if go.size:
         held = np.zeros(go.size, dtype=bool)
-        gg = Guess(*(np.asarray(getattr(g, f))[go] for f in Guess.__dataclass_fields__))
+        gg = _take(g, go)
         if mdl.linear:
             val, se, rm, _ = _cubic_fit(
                 zfit[go],
