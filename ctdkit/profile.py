@@ -40,6 +40,7 @@ __all__ = [
     "depth_to_pressure",
     "make_profile",
     "pressure_to_depth",
+    "profile_arrays",
     "select_leg",
     "split_legs",
     "stack_casts",
@@ -374,6 +375,53 @@ def make_profile(
     if validate:
         validate_profile(ds)
     return ds
+
+
+def profile_arrays(ds: xr.Dataset, variable: str) -> tuple[np.ndarray, np.ndarray, tuple]:
+    """Validated ``(values, depth, dims)`` of ``variable``, depth broadcast to the values.
+
+    The one way the Dataset layer hands a variable to an array kernel: the
+    profile is validated, ``variable`` must exist and have the vertical
+    dimension last.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Profile (see :func:`validate_profile`).
+    variable : str
+        Name of the data variable, e.g. ``'temperature'``.
+
+    Returns
+    -------
+    values, depth : numpy.ndarray
+        float64 arrays of the same shape, vertical axis last; depth [m].
+    dims : tuple of str
+        Dimension names of ``values``.
+
+    Raises
+    ------
+    ProfileSchemaError
+        ``variable`` is missing or its last dimension is not the vertical one.
+
+    Examples
+    --------
+    >>> ds = make_profile(depth=[0.0, 1.0], temperature=[20.0, 19.0])
+    >>> values, depth, dims = profile_arrays(ds, "temperature")
+    >>> values.tolist(), depth.tolist(), dims
+    ([20.0, 19.0], [0.0, 1.0], ('sample',))
+    """
+    validate_profile(ds)
+    if variable not in ds.variables:
+        found = sorted(map(str, ds.data_vars))
+        raise ProfileSchemaError(f"profile has no variable {variable!r}; found {found}")
+    da = ds[variable]
+    vdim = vertical_dim(ds)
+    if not da.dims or da.dims[-1] != vdim:
+        raise ProfileSchemaError(
+            f"{variable} must have '{vdim}' as its last dimension; found dims {da.dims}"
+        )
+    depth = ds["depth"].broadcast_like(da).transpose(*da.dims)
+    return np.asarray(da.values, dtype=np.float64), np.asarray(depth.values, np.float64), da.dims
 
 
 def split_legs(ds: xr.Dataset, *, min_span: float = 2.0) -> xr.Dataset:

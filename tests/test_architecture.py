@@ -19,8 +19,8 @@ KERNELS = [
     "analytic",
     "slopes",
     "spacing",
-    "qc",
-    "gradient",
+    "qc/kernels",
+    "gradient/kernels",
     "thermocline",
 ]
 

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import ctdkit
-from ctdkit import gradient as gr
+from ctdkit.gradient import kernels as gr
 
 
 def _methods(z, t):

@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import ctdkit
-from ctdkit import qc
 from ctdkit.exceptions import ProfileSchemaError
+from ctdkit.qc import kernels as qc
 
 
 def synthetic_cast(n=2000, step=0.15, seed=0):
@@ -109,7 +109,8 @@ def test_env_var_forces_python_engine():
     from tests.conftest import ROOT
 
     code = (
-        "import ctdkit.qc as q, ctdkit.binning as b; print(q.numba_available(), b._bin_sums_numba)"
+        "import ctdkit.qc.kernels as q, ctdkit.binning as b; "
+        "print(q.numba_available(), b._bin_sums_numba)"
     )
     env = {**os.environ, "CTDKIT_DISABLE_NUMBA": "1", "PYTHONPATH": str(ROOT)}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)

@@ -53,7 +53,7 @@ def plot_flags(ds: xr.Dataset, variable: str = "temperature", *, ax: Any = None)
     >>> len(ax.lines) >= 2
     True
     """
-    from ctdkit.processing import flag_name
+    from ctdkit.qc import flag_name
 
     ax = _axes(ax)
     v = np.ravel(ds[variable].values)
