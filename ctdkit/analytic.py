@@ -35,6 +35,7 @@ __all__ = [
     "ParabolaProfile",
     "SigmoidProfile",
     "TimeVaryingParabolaProfile",
+    "cap",
     "sigmoid",
 ]
 
@@ -155,8 +156,24 @@ class GaussianProfile(AnalyticProfile):
         return np.asarray(self.z0)
 
 
-def _cap(u: FloatArray) -> FloatArray:
-    """Integral of 1 − u² from 0 to u, with u clipped to [−1, 1]."""
+def cap(u: ArrayLike) -> FloatArray:
+    """Integral of 1 − u² from 0 to u, with u clipped to [−1, 1] (the parabolic-arc area).
+
+    Parameters
+    ----------
+    u : array_like
+        Scaled depth (z − z_max) / half-width [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        u − u³/3 of the clipped u [-].
+
+    Examples
+    --------
+    >>> float(cap(1.0)), float(cap(2.0))
+    (0.6666666666666667, 0.6666666666666667)
+    """
     u = np.clip(u, -1.0, 1.0)
     return u - u**3 / 3.0
 
@@ -197,8 +214,8 @@ class AsymmetricParabolaProfile(AnalyticProfile):
         z = as_float_array(z, "z")
         ua = (np.minimum(z, self.z0) - self.z0) / self.h_above
         ub = (np.maximum(z, self.z0) - self.z0) / self.h_below
-        g_int = self.h_above * (_cap(ua) - _cap(np.asarray(-self.z0 / self.h_above)))
-        g_int = g_int + self.h_below * _cap(ub)
+        g_int = self.h_above * (cap(ua) - cap(np.asarray(-self.z0 / self.h_above)))
+        g_int = g_int + self.h_below * cap(ub)
         return self.t0 - self.g * g_int
 
     def z_max_gradient(self, t: ArrayLike = 0.0) -> FloatArray:  # noqa: D102

@@ -21,7 +21,14 @@ KERNELS = [
     "spacing",
     "qc",
     "gradient",
-    "thermocline",
+    "thermocline/__init__",
+    "thermocline/rows",
+    "thermocline/descriptors",
+    "thermocline/models",
+    "thermocline/guess",
+    "thermocline/solver",
+    "thermocline/cubic",
+    "thermocline/batch",
 ]
 
 

@@ -61,7 +61,7 @@ def test_jacobian_matches_finite_differences(name):
 @pytest.mark.parametrize("compiled", [False, True])
 def test_fused_six_parameter_normal_equations_match_the_jacobian(compiled):
     # the one-pass kernel (numba or its plain-Python twin) equals J^T W J, J^T W r of evaluate()
-    from ctdkit import thermocline as th
+    from ctdkit.thermocline import models as th
 
     kernel = th._six_normal_equations_numba if compiled else th._six_normal_equations
     if kernel is None:
@@ -562,7 +562,7 @@ def test_casts_without_levels_have_too_few_points():
 
 
 def test_width_pairs_and_starts():
-    from ctdkit.thermocline import _width_pairs
+    from ctdkit.thermocline.solver import width_pairs as _width_pairs
 
     assert _width_pairs((1.0, 0.5)) == ((1.0, 1.0), (1.0, 0.5), (0.5, 1.0), (0.5, 0.5))
     assert _width_pairs((2.0,)) == ((2.0, 2.0),)
@@ -772,7 +772,7 @@ def test_plot_function_returns_axes():
 
 # ------------------------------------------------------------ starts, restarts, blocks
 def test_noise_estimate_and_adaptive_restart(shared_data):
-    from ctdkit.thermocline import _noise
+    from ctdkit.thermocline.rows import noise_level as _noise
 
     rng = np.random.default_rng(7)
     z = np.arange(0.0, 80.0, 0.5)

@@ -1,0 +1,530 @@
+"""Fit thermocline models to casts: one cast, a stack of casts or a dask-backed archive.
+
+This is the xarray layer over the batched kernel :func:`ctdkit.thermocline.fit_arrays`
+(also importable as :mod:`ctdkit.fit`).
+One code path serves every case: the casts go through
+:func:`xarray.apply_ufunc` (``dask="parallelized"``), which hands blocks of casts
+to the kernel; for a numpy-backed Dataset or plain arrays the block is the whole
+input, for a dask-backed archive each chunk along ``cast`` is fitted where it
+lives, out of core and in parallel on whatever scheduler is active (threads,
+processes or a ``dask.distributed`` cluster).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from ctdkit._typing import ArrayLike, Errors, FloatArray
+from ctdkit._validation import as_float_array, check_choice, check_positive
+from ctdkit.exceptions import CtdkitError, ProfileSchemaError
+from ctdkit.profile import (
+    add_history,
+    bin_average,
+    select_leg,
+    validate_profile,
+    vertical_dim,
+)
+from ctdkit.thermocline.batch import (
+    MAX_RMSE,
+    STATUS_MESSAGES,
+    fit_arrays,
+    min_levels,
+    succeeded,
+)
+from ctdkit.thermocline.models import DERIVED, ModelName, get_model, param_names
+from ctdkit.variables import CAST_DIM, DEPTH_DIM
+
+__all__ = ["JSON_KEYS", "ThermoclineFit", "fit_thermocline", "fitted_dataset"]
+
+#: Keys of :meth:`ThermoclineFit.summary` (and of ``ctdkit fit --json``) per model.
+JSON_KEYS: dict[str, tuple[str, ...]] = {
+    "six-parameter": (
+        "z_top",
+        "z_bottom",
+        "z_max_gradient",
+        "max_gradient",
+        "gradient_above",
+        "gradient_below",
+        "surface_temperature",
+        "rmse",
+        "success",
+    ),
+    "three-layer": (
+        "z_top",
+        "z_bottom",
+        "gradient_mixed",
+        "gradient_thermocline",
+        "gradient_deep",
+        "surface_temperature",
+        "rmse",
+        "success",
+    ),
+    "three-parameter": ("a", "b", "c", "z_max_gradient", "max_gradient", "rmse", "success"),
+    "tanh": (
+        "z_top",
+        "z_bottom",
+        "z_max_gradient",
+        "max_gradient",
+        "gradient_mixed",
+        "gradient_deep",
+        "delta_t",
+        "surface_temperature",
+        "rmse",
+        "success",
+    ),
+}
+JSON_KEYS["logistic"] = JSON_KEYS["tanh"]
+
+_UNITS = {
+    "surface_temperature": "degree_Celsius",
+    "delta_t": "degree_Celsius",
+    "z_top": "m",
+    "z_bottom": "m",
+    "z_max_gradient": "m",
+    "z_center": "m",
+    "scale": "m",
+    "a": "1e-3 degree_Celsius m-3",
+    "b": "1e-3 degree_Celsius m-2",
+    "c": "1e-3 degree_Celsius m-1",
+}
+_LONG = {
+    "surface_temperature": "Surface temperature T0 of the model",
+    "z_top": "Depth of the top of the thermocline",
+    "z_bottom": "Depth of the bottom of the thermocline",
+    "z_max_gradient": "Depth of the maximum gradient",
+    "max_gradient": "Maximum gradient -dT/dz",
+    "gradient_above": "Gradient -dT/dz above the thermocline",
+    "gradient_below": "Gradient -dT/dz below the thermocline",
+    "gradient_mixed": "Gradient -dT/dz of the mixed layer",
+    "gradient_thermocline": "Mean gradient -dT/dz of the thermocline",
+    "gradient_deep": "Gradient -dT/dz of the deep layer",
+    "delta_t": "Temperature drop across the sigmoid",
+    "z_center": "Centre of the sigmoid",
+    "scale": "Scale h of the sigmoid",
+    "a": "Coefficient a of G = -(a z^2 + b z + c)/1000",
+    "b": "Coefficient b of G = -(a z^2 + b z + c)/1000",
+    "c": "Coefficient c of G = -(a z^2 + b z + c)/1000",
+}
+
+
+@dataclass(frozen=True)
+class ThermoclineFit:
+    """Result of :func:`fit_thermocline` for one cast (scalars) or many (arrays along ``cast``).
+
+    Attributes
+    ----------
+    model : str
+        Model name.
+    params : dict of str to float or numpy.ndarray
+        Fitted parameters by name, then the derived ``z_top``, ``z_bottom``,
+        ``z_max_gradient`` [m] and ``max_gradient`` [°C/m] (gradients are
+        −dT/dz, positive where temperature falls with depth).  NaN where a fit
+        failed or the model does not define the quantity.
+    stderr : dict of str to float or numpy.ndarray
+        Standard errors (from the Jacobian; NaN where not available).
+    rmse : float or numpy.ndarray
+        Root-mean-square residual over the fitted levels [°C].
+    n : int or numpy.ndarray
+        Number of levels used.
+    success : bool or numpy.ndarray
+        Whether each fit succeeded.
+    message : str or numpy.ndarray of str
+        ``'converged'`` or the reason of the failure.
+    cast : numpy.ndarray or None
+        The ``cast`` coordinate of a batch (None for one cast).
+    attrs : dict
+        Fit options and provenance (copied into :meth:`to_dataset`).
+    """
+
+    model: str
+    params: Mapping[str, Any]
+    stderr: Mapping[str, Any]
+    rmse: Any
+    n: Any
+    success: Any
+    message: Any
+    cast: np.ndarray | None = None
+    attrs: dict = field(default_factory=dict)
+
+    @property
+    def is_batch(self) -> bool:
+        """True when the result holds several casts."""
+        return np.ndim(self.rmse) > 0
+
+    def _pub(self) -> FloatArray:
+        mdl = get_model(self.model)
+        cols = [np.atleast_1d(np.asarray(self.params[k], dtype=np.float64)) for k in mdl.params]
+        return np.stack(cols, axis=-1)
+
+    def _call(self, what: str, z: ArrayLike) -> FloatArray:
+        mdl = get_model(self.model)
+        zz = as_float_array(z, "z")
+        kw = mdl._kw(self._pub())
+        out = getattr(mdl, what)(np.atleast_1d(zz)[None, :] if zz.ndim <= 1 else zz, **kw)
+        out = np.asarray(out, dtype=np.float64)
+        if not self.is_batch:
+            out = out[0]
+            return out if zz.ndim else out[0]
+        return out
+
+    def predict(self, z: ArrayLike) -> FloatArray:
+        """Fitted temperature T(z) [°C] at depths ``z`` [m].
+
+        Shape ``z.shape`` for one cast, ``(n_casts, z.size)`` for a batch.
+        """
+        return self._call("temperature", z)
+
+    def gradient(self, z: ArrayLike) -> FloatArray:
+        """Fitted gradient G = −dT/dz [°C/m] at depths ``z`` [m]."""
+        return self._call("gradient", z)
+
+    def summary(self) -> dict[str, Any] | list[dict[str, Any]]:
+        """The values of :data:`JSON_KEYS` for this model: a dict, or a list for a batch."""
+        keys = JSON_KEYS[self.model]
+
+        def one(i: int | None) -> dict[str, Any]:
+            out: dict[str, Any] = {}
+            for k in keys:
+                if k == "rmse":
+                    v = self.rmse
+                elif k == "success":
+                    v = self.success
+                else:
+                    v = self.params[k]
+                v = v if i is None else np.asarray(v)[i]
+                out[k] = bool(v) if k == "success" else float(v)
+            return out
+
+        if not self.is_batch:
+            return one(None)
+        return [one(i) for i in range(np.size(self.rmse))]
+
+    def to_dataset(self) -> xr.Dataset:
+        """The result as an :class:`xarray.Dataset` (dimension ``cast`` for a batch).
+
+        Each parameter ``p`` has ``p_stderr`` beside it, plus ``rmse``, ``n``,
+        ``success`` and ``message``; CF-style units and long names; the model
+        and fit options in ``attrs``.
+        """
+        dims: tuple[str, ...] = (CAST_DIM,) if self.is_batch else ()
+        data: dict[str, Any] = {}
+        for k, v in self.params.items():
+            units = _UNITS.get(k, "degree_Celsius m-1")
+            attrs = {"long_name": _LONG.get(k, k), "units": units}
+            data[k] = (dims, np.asarray(v, dtype=np.float64), attrs)
+            data[f"{k}_stderr"] = (
+                dims,
+                np.asarray(self.stderr[k], dtype=np.float64),
+                {"long_name": f"Standard error of {k}", "units": units},
+            )
+        data["rmse"] = (
+            dims,
+            np.asarray(self.rmse),
+            {"long_name": "RMS residual", "units": "degree_Celsius"},
+        )
+        data["n"] = (dims, np.asarray(self.n), {"long_name": "Levels used by the fit"})
+        data["success"] = (dims, np.asarray(self.success), {"long_name": "Fit succeeded"})
+        data["message"] = (
+            dims,
+            np.asarray(self.message, dtype=object),
+            {"long_name": "Fit status"},
+        )
+        coords = {CAST_DIM: self.cast} if self.is_batch and self.cast is not None else {}
+        attrs = {"thermocline_model": self.model, **{k: str(v) for k, v in self.attrs.items()}}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+# ------------------------------------------------------------------------------ inputs
+def _prepare_raw(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
+    """Down leg (when the cast has one) of a raw cast, in water, bin-averaged."""
+    try:
+        ds = select_leg(ds, "down")
+    except (ValueError, ProfileSchemaError):
+        pass  # no detectable down leg: use every sample
+    # samples above the sea surface (depth < 0: in air, on deck) are not water
+    depth = ds["depth"]
+    if depth.ndim == 1 and bool((depth.values < 0).any()):
+        ds = ds.isel({depth.dims[0]: ~(depth.values < 0)})
+    z = ds["depth"].values
+    if ds["depth"].ndim == 1 and bool((np.diff(z[np.isfinite(z)]) >= bin_size).all()):
+        # already levels at least a bin apart (a binned .cnv, an Argo profile): no
+        # sample would share a bin, so keep the levels rather than snap them to centres;
+        # also no sample or one in water (no level: "too few points")
+        dim = ds["depth"].dims[0]
+        return ds.isel({dim: np.isfinite(z)}).swap_dims({dim: DEPTH_DIM})
+    return bin_average(ds, bin_size)
+
+
+def _binned(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
+    validate_profile(ds)
+    if vertical_dim(ds) == DEPTH_DIM:
+        return ds
+    if CAST_DIM in ds["temperature"].dims:
+        casts = [_prepare_raw(ds.isel({CAST_DIM: i}), bin_size) for i in range(ds.sizes[CAST_DIM])]
+        out = xr.concat(casts, dim=CAST_DIM, join="outer", combine_attrs="drop_conflicts")
+        if CAST_DIM in ds.coords:
+            out = out.assign_coords({CAST_DIM: ds[CAST_DIM].values})
+        return out
+    return _prepare_raw(ds, bin_size)
+
+
+def _kernel(depth, temperature, weights, *, model, **kw):
+    """apply_ufunc kernel: leading dims flattened, fitted by fit_arrays, reshaped back."""
+    lead = temperature.shape[:-1]
+    t2 = temperature.reshape(int(np.prod(lead)), temperature.shape[-1])  # also 0 levels
+    z2 = np.broadcast_to(depth, temperature.shape).reshape(t2.shape)
+    w2 = None if weights is None else np.broadcast_to(weights, temperature.shape).reshape(t2.shape)
+    res = fit_arrays(z2, t2, model, weights=w2, **kw)
+    p = res.values.shape[-1]
+    return (
+        res.values.reshape(*lead, p),
+        res.stderr.reshape(*lead, p),
+        res.rmse.reshape(lead),
+        res.n.reshape(lead),
+        res.status.reshape(lead),
+        res.delta_t.reshape(lead),
+    )
+
+
+def _messages(
+    status, n, delta_t, rmse, *, need: int, min_delta_t: float, max_iter: int, max_rmse
+) -> np.ndarray:
+    out = np.empty(np.shape(status), dtype=object)
+    for idx in np.ndindex(out.shape):
+        out[idx] = STATUS_MESSAGES[int(status[idx])].format(
+            n=int(n[idx]),
+            need=need,
+            delta_t=float(delta_t[idx]),
+            min_delta_t=min_delta_t,
+            max_iter=max_iter,
+            rmse=float(np.asarray(rmse)[idx]),
+            max_rmse=max_rmse,
+        )
+    return out
+
+
+def fit_thermocline(
+    data: xr.Dataset | ArrayLike,
+    temperature: ArrayLike | None = None,
+    *,
+    model: ModelName = "six-parameter",
+    variable: str = "temperature",
+    bin_size: float = 0.25,
+    weights: str | ArrayLike | None = None,
+    errors: Errors = "ignore",
+    min_points: int | None = None,
+    min_delta_t: float = 0.5,
+    max_iter: int = 300,
+    **options: Any,
+) -> ThermoclineFit:
+    """Fit a parametric thermocline model to one cast or to many.
+
+    Parameters
+    ----------
+    data : xarray.Dataset or array_like
+        A cast or a stack of casts following :mod:`ctdkit.profile` — raw
+        (dimension ``sample``: the down leg is selected with
+        :func:`~ctdkit.profile.select_leg` when there is one, samples above the
+        surface are left out, and it is bin-averaged every ``bin_size`` metres,
+        per cast — unless its samples are already levels a bin apart or more,
+        which are kept as they are), or binned (dimension ``depth``),
+        with an optional leading ``cast`` dimension; may be dask-backed (fitted
+        chunk by chunk along ``cast``, which must hold the whole ``depth`` axis
+        in one chunk).  Or the depths [m, positive down], shape ``(n_levels,)``
+        or ``(n_casts, n_levels)``, with ``temperature`` given.
+    temperature : array_like, optional
+        Temperature [°C] when ``data`` is an array of depths; NaN = no data.
+    model : {'six-parameter', 'three-parameter', 'three-layer', 'tanh', 'logistic'}
+        The model (see :mod:`ctdkit.thermocline`).
+    variable : str, default 'temperature'
+        Temperature variable of a Dataset (e.g. ``'temperature_2'``).
+    bin_size : float, default 0.25
+        Bin width for raw casts [m]: fine enough to give a 1 m step four
+        levels, coarse enough to average several scans of a 24 Hz CTD (about
+        six at 1 m/s); a 4 Hz profiler descending at 1 m/s keeps one scan a bin.
+    weights : str or array_like, optional
+        Per-level weights: the name of a Dataset variable (e.g. ``'count'``) or
+        an array broadcastable to the temperatures.
+    errors : {'ignore', 'raise'}, default 'ignore'
+        ``'ignore'``: a failed cast gets NaNs, ``success=False`` and the reason
+        in ``message``; ``'raise'``: raise :class:`~ctdkit.exceptions.CtdkitError`
+        for the first failed cast.
+    min_points, min_delta_t, max_iter
+        See :func:`ctdkit.thermocline.fit_arrays` (``min_delta_t`` [°C]: a cast
+        whose drop across its strongest gradient is smaller has no thermocline).
+    **options
+        Further options of :func:`~ctdkit.thermocline.fit_arrays` (``loss``,
+        ``f_scale``, ``depth_range``, ``window``, ``z_top``, ``z_bottom``, …).
+
+    Returns
+    -------
+    ThermoclineFit
+        Scalars for one cast; arrays along ``cast`` for several.
+
+    Raises
+    ------
+    ValueError
+        Invalid model/option, missing variables or shapes that do not match;
+        with ``errors='raise'`` also a failed fit (:class:`CtdkitError`).
+
+    Notes
+    -----
+    Every cast of a batch is independent: one cast that is too short, has no
+    thermocline or does not converge never stops the others.  For a dask
+    archive only the small per-cast results are brought into memory.
+
+    Examples
+    --------
+    >>> from ctdkit import datasets
+    >>> fit = fit_thermocline(datasets.load("asymmetric"))
+    >>> round(fit.params["z_max_gradient"], 3), round(fit.params["max_gradient"], 3)
+    (12.0, 0.225)
+    >>> fit.success, fit.message
+    (True, 'converged')
+    """
+    check_choice(errors, "errors", ("ignore", "raise"))
+    mdl = get_model(model)
+    bin_size = check_positive(bin_size, "bin_size")
+    kw = dict(min_points=min_points, min_delta_t=min_delta_t, max_iter=max_iter, **options)
+    cast_coord = None
+    history = None
+    if isinstance(data, xr.Dataset):
+        from ctdkit.processing import apply_flags  # flagged samples (QC, Argo) are left out
+
+        ds = _binned(apply_flags(data, variable) if variable in data else data, bin_size)
+        if variable not in ds.variables:
+            raise ProfileSchemaError(
+                f"no variable {variable!r} to fit; found {sorted(map(str, ds.data_vars))}"
+            )
+        temp = ds[variable]
+        if temp.dims[-1] != DEPTH_DIM:
+            raise ProfileSchemaError(f"{variable} must have '{DEPTH_DIM}' last; found {temp.dims}")
+        depth = ds[DEPTH_DIM]
+        w = ds[weights] if isinstance(weights, str) else weights
+        if w is not None and not isinstance(w, xr.DataArray):
+            w = xr.DataArray(
+                np.broadcast_to(as_float_array(w, "weights"), temp.shape), dims=temp.dims
+            )
+        ins = [depth, temp] + ([w] if w is not None else [])
+        p = len(mdl.params) + sum(d not in mdl.params for d in DERIVED)
+
+        def func(z, t, *wt):
+            return _kernel(z, t, wt[0] if wt else None, model=model, **kw)
+
+        outs = xr.apply_ufunc(
+            func,
+            *ins,
+            input_core_dims=[[DEPTH_DIM]] * len(ins),
+            output_core_dims=[["parameter"], ["parameter"], [], [], [], []],
+            dask="parallelized",
+            output_dtypes=[np.float64, np.float64, np.float64, np.int64, np.int64, np.float64],
+            dask_gufunc_kwargs={"output_sizes": {"parameter": p}},
+        )
+        packed = xr.Dataset(dict(zip(("v", "se", "rmse", "n", "status", "dt"), outs, strict=True)))
+        packed = packed.compute()
+        vals = [np.asarray(packed[k].values) for k in ("v", "se", "rmse", "n", "status", "dt")]
+        if CAST_DIM in packed.dims and CAST_DIM in ds.coords:
+            cast_coord = ds[CAST_DIM].values
+        elif CAST_DIM in packed.dims:
+            cast_coord = np.arange(packed.sizes[CAST_DIM])
+        history = ds.attrs.get("source_file")
+    else:
+        if temperature is None:
+            raise TypeError("fit_thermocline(depth, temperature): temperature is missing")
+        t = as_float_array(temperature, "temperature", min_size=1)
+        z = as_float_array(data, "depth")
+        if z.shape[-1:] != t.shape[-1:]:
+            raise ValueError(
+                f"depth and temperature must have the same number of levels; found depth "
+                f"{z.shape} and temperature {t.shape}"
+            )
+        wt = None if weights is None else as_float_array(weights, "weights")
+        vals = list(_kernel(z, t, wt, model=model, **kw))
+        if t.ndim > 1:
+            cast_coord = np.arange(t.shape[0])
+    values, stderr, rmse, n, status, dtv = vals
+    names = param_names(mdl)
+    need = min_levels(mdl, min_points)
+    msg = _messages(
+        status,
+        n,
+        dtv,
+        rmse,
+        need=need,
+        min_delta_t=min_delta_t,
+        max_iter=max_iter,
+        max_rmse=kw.get("max_rmse", MAX_RMSE),
+    )
+    scalar = np.ndim(rmse) == 0
+
+    def conv(a):
+        return a.item() if scalar else a
+
+    params = {k: conv(values[..., i]) for i, k in enumerate(names)}
+    errs = {k: conv(stderr[..., i]) for i, k in enumerate(names)}
+    success = succeeded(status)
+    attrs = {
+        "min_delta_t": min_delta_t,
+        "max_iter": max_iter,
+        **{k: v for k, v in options.items() if v is not None},
+    }
+    if history:
+        attrs["source_file"] = history
+    res = ThermoclineFit(
+        model=mdl.name,
+        params=params,
+        stderr=errs,
+        rmse=conv(rmse),
+        n=int(n) if scalar else n,
+        success=bool(success) if scalar else success,
+        message=str(msg[()]) if scalar else msg,
+        cast=cast_coord,
+        attrs=attrs,
+    )
+    if errors == "raise" and not np.all(success):
+        first = int(np.flatnonzero(np.ravel(~success))[0])
+        where = "" if scalar else f"cast {first}: "
+        raise CtdkitError(f"fit_thermocline({mdl.name!r}) failed: {where}{np.ravel(msg)[first]}")
+    return res
+
+
+def fitted_dataset(ds: xr.Dataset, fit: ThermoclineFit, *, bin_size: float = 0.25) -> xr.Dataset:
+    """The binned cast(s) of ``ds`` with the fit: parameters, ``temperature_fit``, ``gradient_fit``.
+
+    A valid ctdkit profile (dimension ``depth``, optional ``cast``) that
+    :func:`ctdkit.io.write_netcdf` can write; the fit step is appended to the
+    history.
+
+    Examples
+    --------
+    >>> from ctdkit import datasets
+    >>> ds = datasets.load("tanh")
+    >>> out = fitted_dataset(ds, fit_thermocline(ds, model="tanh"))
+    >>> float(out["z_max_gradient"]), out.attrs["history"].endswith("model='tanh')")
+    (15.0, True)
+    """
+    b = _binned(ds, bin_size)
+    z = b[DEPTH_DIM].values
+    dims = (CAST_DIM, DEPTH_DIM) if fit.is_batch else (DEPTH_DIM,)
+    params = fit.to_dataset()
+    if fit.is_batch and CAST_DIM in b.coords:
+        params = params.assign_coords({CAST_DIM: b[CAST_DIM].values})
+    out = b.merge(params.drop_vars("message"), compat="override")
+    out["temperature_fit"] = (
+        dims,
+        fit.predict(z),
+        {"long_name": f"Temperature of the fitted {fit.model} model", "units": "degree_Celsius"},
+    )
+    out["gradient_fit"] = (
+        dims,
+        fit.gradient(z),
+        {"long_name": "Gradient -dT/dz of the fitted model", "units": "degree_Celsius m-1"},
+    )
+    out.attrs = {**b.attrs, **params.attrs}
+    out.attrs["fit_message"] = "; ".join(map(str, np.atleast_1d(fit.message)))
+    return add_history(out, f"fit_thermocline(model={fit.model!r})")

@@ -1,0 +1,477 @@
+"""The batch driver :func:`fit_arrays`: guess, fit window, fit, status and result per cast."""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ctdkit._typing import ArrayLike, FloatArray
+from ctdkit._validation import as_float_array, check_choice, check_positive
+from ctdkit.thermocline.cubic import cubic_fit, cubic_max_gradient, vertex_stderr
+from ctdkit.thermocline.guess import Guess, guess_sorted
+from ctdkit.thermocline.models import ModelName, ThermoclineModel, get_model, param_names
+from ctdkit.thermocline.rows import sort_rows
+from ctdkit.thermocline.solver import LOSSES, Loss, has_peak, hold_peak, nonlinear_fit, width_pairs
+
+__all__ = [
+    "MAX_RMSE",
+    "STATUS_MESSAGES",
+    "SUCCESS_CODES",
+    "BatchFit",
+    "fit_arrays",
+    "min_levels",
+    "succeeded",
+]
+
+#: Status codes of a fit and their messages (``{…}`` filled by the xarray layer).
+STATUS_MESSAGES = {
+    0: "converged",
+    1: "too few points: {n} valid levels in the fit window, need at least {need}",
+    2: "no thermocline: temperature drop across the strongest gradient is {delta_t:.3g} °C, "
+    "below min_delta_t={min_delta_t} °C",
+    3: "did not converge in {max_iter} iterations",
+    4: "no maximum gradient inside the thermocline: the fitted peak lies outside "
+    "[z_top, z_bottom], the six-parameter gradient does not peak there (max_gradient "
+    "not above both gradient_above and gradient_below) or the quadratic gradient has "
+    "no maximum (a <= 0)",
+    5: "poor fit: RMSE {rmse:.3g} °C exceeds max_rmse={max_rmse} °C (the model does not "
+    "describe this cast; too coarse or stepped?)",
+    6: "converged with the peak held at the binned gradient maximum (within one bin): "
+    "the model does not fit this cast to its noise, so the free peak was not trusted",
+}
+_OK, _FEW, _FLAT, _NOCONV, _NOPEAK, _POOR, _HELD = 0, 1, 2, 3, 4, 5, 6
+#: Status codes that count as a successful fit.
+SUCCESS_CODES = (_OK, _HELD)
+
+
+def succeeded(status: ArrayLike) -> np.ndarray:
+    """True where a status code (:data:`STATUS_MESSAGES`) counts as a successful fit."""
+    return np.isin(status, SUCCESS_CODES)
+
+
+#: Default ``max_rmse`` of :func:`fit_arrays` [°C]: a converged fit with a larger RMSE is refused.
+MAX_RMSE = 0.5
+
+
+@dataclass(frozen=True)
+class BatchFit:
+    """Result of :func:`fit_arrays` (arrays over casts).
+
+    Attributes
+    ----------
+    model : str
+        Model name.
+    names : tuple of str
+        Names of the columns of ``values``/``stderr``: the model's parameters
+        then :data:`DERIVED` (those that are not parameters already).
+    values, stderr : numpy.ndarray
+        Shape ``(n_casts, len(names))``; NaN where a fit failed.
+    rmse : numpy.ndarray
+        Root-mean-square residual over the fit window [°C].
+    n : numpy.ndarray
+        Number of levels used.
+    status : numpy.ndarray
+        Codes of :data:`STATUS_MESSAGES` (0 = success).
+    delta_t : numpy.ndarray
+        Temperature drop across the strongest gradient of the data [°C].
+    n_iter : numpy.ndarray
+        Iterations used.
+    """
+
+    model: str
+    names: tuple[str, ...]
+    values: FloatArray
+    stderr: FloatArray
+    rmse: FloatArray
+    n: np.ndarray
+    status: np.ndarray
+    delta_t: FloatArray
+    n_iter: np.ndarray
+    options: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> np.ndarray:
+        """True where the fit succeeded."""
+        return succeeded(self.status)
+
+
+def min_levels(model: ThermoclineModel, min_points: int | None) -> int:
+    """Fewest valid levels a fit window must hold: two per parameter unless given."""
+    return 2 * (4 if model.linear else len(model.params)) if min_points is None else int(min_points)
+
+
+def _window(zs, g: Guess, depth_range, window, need=0, steps=True) -> tuple[FloatArray, ...]:
+    zlo = np.nanmin(np.where(np.isfinite(zs), zs, np.nan), axis=-1, initial=np.inf)
+    zhi = np.nanmax(np.where(np.isfinite(zs), zs, -np.inf), axis=-1, initial=-np.inf)
+    if window is not None:
+        pad = window * (g.z_bottom - g.z_top) + 8 * g.spacing
+        zlo = np.maximum(zlo, g.z_top - pad)
+        zhi = np.minimum(zhi, g.z_bottom + pad)
+    if window is not None and steps:
+        # a staircase: stop at the valleys next to the strongest step, where that leaves
+        # three levels or more for the layer (and ``need`` in all)
+        with np.errstate(invalid="ignore"):
+
+            def levels(a, b):
+                return ((zs >= a[:, None]) & (zs <= b[:, None])).sum(-1)
+
+            slo = np.where(levels(g.step_top, g.z_top) >= 3, np.maximum(zlo, g.step_top), zlo)
+            shi = np.where(
+                levels(g.z_bottom, g.step_bottom) >= 3, np.minimum(zhi, g.step_bottom), zhi
+            )
+            cut = levels(slo, shi) >= need
+        zlo, zhi = np.where(cut, slo, zlo), np.where(cut, shi, zhi)
+    if depth_range is not None:
+        zlo = np.maximum(zlo, depth_range[0])
+        zhi = np.minimum(zhi, depth_range[1])
+    return zlo, zhi
+
+
+def fit_arrays(
+    depth: ArrayLike,
+    temperature: ArrayLike,
+    model: ModelName = "six-parameter",
+    *,
+    weights: ArrayLike | None = None,
+    loss: Loss = "linear",
+    f_scale: float = 0.05,
+    depth_range: tuple[float, float] | None = None,
+    window: float | None = 1.0,
+    z_top: ArrayLike | None = None,
+    z_bottom: ArrayLike | None = None,
+    min_points: int | None = None,
+    min_delta_t: float = 0.5,
+    max_iter: int = 300,
+    ftol: float = 1e-8,
+    xtol: float = 1e-8,
+    starts: tuple[float, ...] = (1.0, 0.5, 2.0, 0.25, 4.0),
+    restart: float | None = 2.0,
+    anchor: float | None = 0.1,
+    max_rmse: float | None = MAX_RMSE,
+    chunk_size: int | None = None,
+    workers: int | None = None,
+) -> BatchFit:
+    r"""Fit a thermocline model to many casts at once (batched, vectorised across casts).
+
+    Parameters
+    ----------
+    depth : array_like
+        Depth [m, positive down], shape ``(n_casts, n_levels)``, ``(n_levels,)``
+        (shared by every cast) or ``(n_levels,)`` for one cast.  NaN = no data, so
+        casts of different lengths share one batch.
+    temperature : array_like
+        Temperature [°C], shape ``(n_casts, n_levels)`` or ``(n_levels,)``.
+    model : {'six-parameter', 'three-parameter', 'three-layer', 'tanh', 'logistic'}
+        The model (see :data:`MODELS`).
+    weights : array_like, optional
+        Per-level weights (e.g. bin counts or 1/σ²); broadcast to ``temperature``.
+    loss : {'linear', 'soft_l1', 'huber', 'cauchy'}, default 'linear'
+        Robust loss ρ of the squared residual scaled by ``f_scale``, minimised by
+        iteratively reweighted Gauss–Newton (as ``scipy.optimize.least_squares``);
+        ``soft_l1``/``huber`` tame spikes.  Not used by the linear
+        three-parameter fit.
+    f_scale : float, default 0.05
+        Residual scale of the robust loss [°C].
+    depth_range : (float, float), optional
+        Only fit levels within this depth range [m].
+    window : float or None, default 1.0
+        Fit only the levels within ``window`` thermocline thicknesses (plus
+        eight level spacings) above the top and below the bottom of the
+        thermocline found in the data (:func:`initial_guess`): the layers are
+        linear only near the thermocline; ``None`` uses the whole cast.  In a
+        staircase the window also stops at the gradient minimum before a
+        neighbouring step (``Guess.step_top``/``step_bottom``) when that leaves
+        ``min_points`` levels; not with a robust ``loss`` (spikes cannot be
+        told from fine structure).
+    starts : tuple of float, default (1.0, 0.5, 2.0, 0.25, 4.0)
+        Multi-start: the guessed upper and lower thermocline widths are scaled
+        by every pair of these factors (25 starts for five factors) and the
+        lowest-cost fit is kept.  The first pair ``(starts[0], starts[0])`` is
+        fitted for every cast; the others (in one batch) only for the casts
+        that need them, see ``restart``.  ``(1.0,)`` fits one start.
+    restart : float or None, default 2.0
+        Run the further ``starts`` for a cast when the RMSE of its first fit
+        exceeds ``restart`` times the noise of the cast (``Guess.noise``, all its
+        levels; the fit window's when the cast has fewer than three)
+        (1.4826·median|Δ²T|/√6, robust to the thermocline itself); a smooth
+        cast that fits to its noise costs one start, a stepped or spiky one
+        gets every start.  ``None`` runs every start for every cast.
+    anchor : float or None, default 0.1
+        When the fit of a cast leaves residuals above twice its noise (the
+        model does not describe it: a staircase, a curved layer) and its peak is
+        more than one bin (1 m, or the level spacing when coarser) from the
+        maximum of the binned gradient (``Guess.z_anchor``), the cast is fitted
+        again with the peak held within one bin of that maximum (:data:`HOLD`,
+        the resolution of a binned maximum: the midpoint of a pair of bins);
+        the held fit is kept if its RMSE exceeds the free one
+        by at most this fraction (status 6, a success).  On such casts the
+        least-squares peak is set by the misfit, not by the data (the RMSE is
+        nearly flat across the steps), and the observed maximum is the better
+        answer to "where is the strongest gradient".  ``None``: never.
+    z_top, z_bottom : array_like, optional
+        Thermocline top and bottom for the ``three-parameter`` fit window [m];
+        default from :func:`initial_guess`.
+    min_points : int, optional
+        Fewest valid levels in the window; default ``2·p`` (two per parameter)
+        for ``p`` parameters (14 for the six-parameter model).
+    min_delta_t : float, default 0.5
+        A cast whose temperature drop across its strongest gradient (between the
+        half-height points) is below this [°C] has no thermocline.
+    max_iter : int, default 300
+        Levenberg–Marquardt iterations.
+    ftol, xtol : float
+        Stop when the relative decrease of the cost or the relative step is below these.
+    max_rmse : float or None, default 0.5
+        A converged least-squares fit whose RMSE exceeds this [°C] is refused
+        (status 5, "poor fit"): its parameters are NaN and its RMSE is kept so the
+        reason can be read.  None accepts any RMSE.  Not applied with a robust
+        ``loss``, whose outliers inflate the RMSE by design.
+    chunk_size : int, optional
+        Casts per vectorised block; default: the batch split evenly over
+        ``workers``, at most 2500 casts (memory ~ ``chunk_size · n_levels · 8``
+        bytes per work array).  Large blocks keep numpy's loops long, so that
+        they release the GIL and the threads run in parallel.
+    workers : int, optional
+        Threads over blocks (numpy and the compiled kernel release the GIL);
+        default 2 (the blocks of a batch smaller than 1000 casts are not split).
+
+    Returns
+    -------
+    BatchFit
+        Parameters, standard errors, RMSE, counts and status per cast.
+
+    Raises
+    ------
+    ValueError
+        For an unknown model or loss, or shapes that do not match.
+
+    Notes
+    -----
+    The Levenberg–Marquardt step solves
+    :math:`(J^\top W J + \lambda\,\mathrm{diag}(J^\top W J))\,\delta = -J^\top W r`
+    for every cast at once (``numpy.linalg.solve`` on stacked p×p systems;
+    for the six-parameter model the cost, :math:`J^\top W J` and
+    :math:`J^\top W r` come from one compiled pass per cast when numba is
+    installed).  The start takes the depths and widths from
+    :func:`initial_guess` and solves the parameters in which T is linear
+    (surface temperature and gradients) exactly by linear least squares;
+    the damping λ is per cast (÷5 after an accepted step, ×8 after a rejected
+    one), the bounds keep the peak inside the fit window and widths positive
+    (log-parameterised, so ``z_top < z_max_gradient < z_bottom``), and casts
+    leave the batch when they converge.  Standard errors are
+    :math:`\sqrt{\mathrm{diag}(s^2 (J^\top W J)^{-1})}` with
+    :math:`s^2 = \sum w r^2/(n - p)`, carried to derived quantities by the
+    delta method.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ctdkit.analytic import AsymmetricParabolaProfile
+    >>> z = np.arange(0.0, 30.0, 0.25)
+    >>> fit = fit_arrays(z, AsymmetricParabolaProfile().temperature(z), window=None)
+    >>> i = fit.names.index("z_max_gradient")
+    >>> round(float(fit.values[0, i]), 4), bool(fit.success[0])
+    (12.0, True)
+    """
+    mdl = get_model(model)
+    check_choice(loss, "loss", tuple(LOSSES))
+    f_scale = check_positive(f_scale, "f_scale")
+    t = np.atleast_2d(as_float_array(temperature, "temperature"))
+    z = as_float_array(depth, "depth")
+    if z.shape[-1] != t.shape[-1]:
+        raise ValueError(
+            f"depth and temperature must have the same number of levels; found depth "
+            f"{z.shape} and temperature {t.shape}"
+        )
+    z = np.broadcast_to(np.atleast_2d(z), t.shape)
+    with np.errstate(invalid="ignore"):
+        zmax = np.nanmax(np.where(np.isfinite(z), z, np.nan)) if np.isfinite(z).any() else 0.0
+    if zmax <= 0 and (np.nan_to_num(z) < 0).any():
+        raise ValueError(
+            f"depth must be positive down [m]; found every depth <= 0 (deepest {zmax + 0.0:g} m): "
+            "pass -z for heights"
+        )
+    if t.shape[-1] == 0:  # no level at all: one empty level, so every cast has too few points
+        t, z = np.full((t.shape[0], 1), np.nan), np.full((t.shape[0], 1), np.nan)
+        weights = None if weights is None else np.zeros((t.shape[0], 1))
+    w = (
+        np.ones_like(t)
+        if weights is None
+        else np.broadcast_to(as_float_array(weights, "weights"), t.shape)
+    )
+    n = t.shape[0]
+    names = param_names(mdl)
+    opts = dict(
+        mdl=mdl,
+        w=w,
+        loss=loss,
+        f_scale=f_scale,
+        depth_range=depth_range,
+        window=window,
+        z_top=z_top,
+        z_bottom=z_bottom,
+        min_points=min_points,
+        min_delta_t=min_delta_t,
+        max_iter=max_iter,
+        ftol=ftol,
+        xtol=xtol,
+        starts=width_pairs(starts),
+        restart=restart,
+        anchor=None if anchor is None else check_positive(anchor, "anchor"),
+    )
+    if chunk_size is None:
+        split = 2 if workers is None else max(int(workers), 1)
+        chunk_size = n if n < 1000 else min(2500, -(-n // split))
+    chunk_size = max(int(chunk_size), 1)
+    blocks = [slice(i, min(i + chunk_size, n)) for i in range(0, n, chunk_size)]
+    if workers is None:
+        workers = min(2, len(blocks))
+    if workers > 1:
+        with ThreadPoolExecutor(workers) as ex:
+            parts = list(ex.map(lambda s: _fit_block(z[s], t[s], s, **opts), blocks))
+    else:
+        parts = [_fit_block(z[s], t[s], s, **opts) for s in blocks]
+    if not parts:
+        parts = [_fit_block(z, t, slice(0, 0), **opts)]
+    cat = [np.concatenate([p[k] for p in parts]) for k in range(7)]
+    if max_rmse is not None and loss == "linear":
+        with np.errstate(invalid="ignore"):
+            poor = succeeded(cat[4]) & (cat[2] > check_positive(max_rmse, "max_rmse"))
+        cat[4] = np.where(poor, _POOR, cat[4])
+        cat[0][poor] = np.nan
+        cat[1][poor] = np.nan
+    return BatchFit(
+        model=mdl.name,
+        names=names,
+        values=cat[0],
+        stderr=cat[1],
+        rmse=cat[2],
+        n=cat[3],
+        status=cat[4],
+        delta_t=cat[5],
+        n_iter=cat[6],
+        options={
+            "min_delta_t": min_delta_t,
+            "max_iter": max_iter,
+            "window": window,
+            "max_rmse": max_rmse,
+        },
+    )
+
+
+def _fit_block(
+    z,
+    t,
+    sl,
+    *,
+    mdl,
+    w,
+    loss,
+    f_scale,
+    depth_range,
+    window,
+    z_top,
+    z_bottom,
+    min_points,
+    min_delta_t,
+    max_iter,
+    ftol,
+    xtol,
+    starts,
+    restart,
+    anchor,
+):
+    w = w[sl]
+    n = t.shape[0]
+    names = param_names(mdl)
+    zs, ts, valid = sort_rows(z, t)
+    order = np.argsort(np.where(np.isfinite(z) & np.isfinite(t), z, np.inf), axis=-1, kind="stable")
+    ws = np.take_along_axis(w, order, axis=-1)
+    nvalid = valid.sum(-1)
+    g = guess_sorted(zs, ts, nvalid)
+    need = min_levels(mdl, min_points)
+    # with a robust loss the cast is spiky: fine structure is not told from spikes
+    zlo, zhi = _window(zs, g, depth_range, window, need, steps=loss == "linear")
+    with np.errstate(invalid="ignore"):
+        inwin = valid & (zs >= zlo[:, None]) & (zs <= zhi[:, None]) & (ws > 0)
+    # gather each cast's fit window into the first columns: the batch is only as wide
+    # as the widest window, not as the longest cast
+    m = inwin.shape[-1]
+    has = inwin.any(-1)
+    first = np.where(has, np.argmax(inwin, axis=-1), 0)
+    last = np.where(has, m - 1 - np.argmax(inwin[:, ::-1], axis=-1), 0)
+    width = max(int((last - first).max(initial=0)) + 1, 1)
+    cols = np.minimum(first[:, None] + np.arange(width)[None, :], m - 1)
+    inside = np.arange(width)[None, :] <= (last - first)[:, None]
+    zs, ts, ws = (np.take_along_axis(a, cols, axis=-1) for a in (zs, ts, ws))
+    inwin = np.take_along_axis(inwin, cols, axis=-1) & inside
+    wfit = np.where(inwin, ws, 0.0)
+    zfit = np.where(inwin, zs, 0.0)
+    tfit = np.where(inwin, ts, 0.0)
+    nn = inwin.sum(-1)
+    status = np.zeros(n, dtype=np.int64)
+    with np.errstate(invalid="ignore"):
+        flat = ~(g.delta_t >= min_delta_t)
+    status[nvalid < need] = _FEW
+    status[(status == _OK) & flat] = _FLAT
+    status[(status == _OK) & (nn < need)] = _FEW
+    go = np.flatnonzero(status == _OK)
+    values = np.full((n, len(names)), np.nan)
+    stderr = np.full((n, len(names)), np.nan)
+    rmse = np.full(n, np.nan)
+    iters = np.zeros(n, dtype=np.int64)
+    if go.size:
+        held = np.zeros(go.size, dtype=bool)
+        gg = g.take(go)
+        if mdl.linear:
+            val, se, rm, _ = cubic_fit(
+                zfit[go],
+                np.where(inwin[go], tfit[go], np.nan),
+                wfit[go],
+                gg,
+                zlo[go],
+                zhi[go],
+                None if z_top is None else np.broadcast_to(z_top, (n,))[sl][go],
+                None if z_bottom is None else np.broadcast_to(z_bottom, (n,))[sl][go],
+            )
+            conv = np.ones(go.size, dtype=bool)
+            it = np.ones(go.size, dtype=np.int64)
+        else:
+            lm = dict(loss=loss, f_scale=f_scale, max_iter=max_iter, ftol=ftol, xtol=xtol)
+            args = (mdl, zfit[go], tfit[go], wfit[go], gg, zlo[go], zhi[go], lm, starts, restart)
+            free = nonlinear_fit(*args)
+            if anchor is not None and mdl.peak_index is not None and loss == "linear":
+                val, se, rss, conv, it, held = hold_peak(*args, anchor, free)
+            else:
+                val, se, rss, conv, it = free
+            sw = np.maximum(wfit[go].sum(-1), 1e-300)
+            rm = np.sqrt(rss / sw)
+        values[go], stderr[go], rmse[go], iters[go] = val, se, rm, it
+        st = np.where(conv, _OK, _NOCONV)
+        i_t, i_b = names.index("z_top"), names.index("z_bottom")
+        i_m = names.index("z_max_gradient")
+        st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
+        st = np.where((st == _OK) & held, _HELD, st)
+        status[go] = st
+        if mdl.name == "three-layer":
+            # maximum-gradient point: the cubic of fig. 2.6 between the fitted top and bottom
+            good = go[st == _OK]
+            if good.size:
+                coef, cov, _, _ = cubic_max_gradient(
+                    zfit[good],
+                    np.where(inwin[good], tfit[good], np.nan),
+                    values[good, i_t],
+                    values[good, i_b],
+                    weights=wfit[good],
+                )
+                zmc, gmc, sez, seg = vertex_stderr(coef, cov)
+                i_g = names.index("max_gradient")
+                values[good, i_m], values[good, i_g] = zmc, gmc
+                stderr[good, i_m], stderr[good, i_g] = sez, seg
+        failed = ~succeeded(status)
+        values[failed] = np.nan
+        stderr[failed] = np.nan
+        rmse[failed] = np.nan
+    return values, stderr, rmse, nn, status, g.delta_t, iters

@@ -1,0 +1,349 @@
+"""Batched Levenberg–Marquardt for the thermocline models (per-cast damping, bounds, losses)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Literal
+
+import numpy as np
+
+from ctdkit._typing import FloatArray
+from ctdkit.thermocline.guess import Guess
+from ctdkit.thermocline.models import DERIVED, FUSED, ThermoclineModel, param_names
+from ctdkit.thermocline.rows import noise_level
+
+__all__ = [
+    "HOLD",
+    "LOSSES",
+    "MISFIT",
+    "Loss",
+    "has_peak",
+    "hold_peak",
+    "nonlinear_fit",
+    "width_pairs",
+]
+
+Loss = Literal["linear", "soft_l1", "huber", "cauchy"]
+
+#: Robust losses: rho(s), rho'(s) of the squared scaled residual s.
+LOSSES: dict[str, Callable[[FloatArray], tuple[FloatArray, FloatArray]]] = {
+    # rho(s), rho'(s) of the squared scaled residual s (as scipy.optimize.least_squares)
+    "linear": lambda s: (s, np.ones_like(s)),
+    "soft_l1": lambda s: (2 * (np.sqrt(1 + s) - 1), 1 / np.sqrt(1 + s)),
+    "huber": lambda s: (
+        np.where(s <= 1, s, 2 * np.sqrt(s) - 1),
+        np.where(s <= 1, 1.0, 1 / np.sqrt(np.maximum(s, 1))),
+    ),
+    "cauchy": lambda s: (np.log1p(s), 1 / (1 + s)),
+}
+
+
+def _solve(a: FloatArray, g: FloatArray) -> FloatArray:
+    """Solve the batch of small systems ``a x = g`` (singular ones by least squares)."""
+    try:
+        return np.linalg.solve(a, g[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        return np.einsum("nij,nj->ni", np.linalg.pinv(a), g)
+
+
+def _lm(
+    model: ThermoclineModel,
+    z: FloatArray,
+    t: FloatArray,
+    w: FloatArray,
+    theta: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    zlo: FloatArray,
+    *,
+    loss: str,
+    f_scale: float,
+    max_iter: int,
+    ftol: float,
+    xtol: float,
+) -> tuple[FloatArray, ...]:
+    """Batched Levenberg–Marquardt with per-cast damping and box bounds (projection)."""
+    rho = LOSSES[loss]
+    n, p = theta.shape
+    theta = model.project(np.clip(theta, lo, hi), zlo)
+    lam = np.full(n, 1e-3)
+    done = np.zeros(n, dtype=bool)
+    conv = np.zeros(n, dtype=bool)
+    iters = np.zeros(n, dtype=np.int64)
+
+    fused = FUSED.get(model.name) if loss == "linear" else None
+
+    def state(rows, th):
+        if fused is not None:
+            cost = np.empty(rows.size)
+            a = np.empty((rows.size, p, p))
+            grad = np.empty((rows.size, p))
+            fused(z, t, w, rows, np.ascontiguousarray(th), cost, a, grad)
+            return cost, a, grad
+        ww = w[rows]
+        f, jac = model.evaluate(z[rows], th)
+        r = f - t[rows]
+        if loss == "linear":
+            sw = np.sqrt(ww)
+            rw = r * sw
+            cost = (rw * rw).sum(-1)
+        else:
+            s = (r / f_scale) ** 2
+            rs, drs = rho(s)
+            cost = (ww * rs).sum(-1) * f_scale**2
+            sw = np.sqrt(ww * drs)
+            rw = r * sw
+        jac *= sw[:, None, :]
+        a = np.matmul(jac, jac.transpose(0, 2, 1))
+        grad = np.matmul(jac, rw[:, :, None])[:, :, 0]
+        return cost, a, grad
+
+    cost, a, grad = state(np.arange(n), theta)
+    lin = list(model.amplitudes)
+    if lin:
+        # T is linear in the amplitudes: solve them exactly at the starting depths and widths
+        # (one Gauss-Newton step restricted to them), a start consistent with the data
+        ok = np.flatnonzero(np.isfinite(cost))
+        sub = a[ok][:, lin][:, :, lin]
+        sub = (
+            sub
+            + 1e-12 * np.eye(len(lin)) * np.maximum(np.einsum("nii->ni", sub), 1e-300)[:, :, None]
+        )
+        th = theta[ok].copy()
+        th[:, lin] -= _solve(sub, grad[ok][:, lin])
+        c1, a1, g1 = state(ok, th)
+        keep = np.isfinite(c1) & (c1 < cost[ok])
+        idx = ok[keep]
+        theta[idx], cost[idx], a[idx], grad[idx] = th[keep], c1[keep], a1[keep], g1[keep]
+    act = np.flatnonzero(np.isfinite(cost))
+    done[~np.isfinite(cost)] = True
+    eye = np.eye(p)
+    for _ in range(max_iter):
+        if act.size == 0:
+            break
+        iters[act] += 1
+        aa, gg = a[act], grad[act]
+        diag = np.einsum("nii->ni", aa)
+        damp = aa + (lam[act, None] * np.maximum(diag, 1e-12))[:, :, None] * eye
+        step = -_solve(damp, gg)
+        new = model.project(np.clip(theta[act] + step, lo[act], hi[act]), zlo[act])
+        step = new - theta[act]
+        # reduction of the cost predicted by the linearised model for this step
+        pred = -(2 * (gg * step).sum(-1) + np.einsum("ni,nij,nj->n", step, aa, step))
+        flat = pred <= ftol * np.maximum(cost[act], 1e-300)
+        c_new, a_new, g_new = state(act, new)
+        better = np.isfinite(c_new) & (c_new <= cost[act])
+        idx = act[better]
+        dx = np.abs(new[better] - theta[idx]).max(-1) / (1 + np.abs(theta[idx]).max(-1))
+        df = cost[idx] - c_new[better]
+        theta[idx] = new[better]
+        a[idx], grad[idx] = a_new[better], g_new[better]
+        small = (df <= ftol * np.maximum(cost[idx], 1e-300)) | (dx <= xtol) | (c_new[better] == 0)
+        cost[idx] = c_new[better]
+        lam[idx] = np.maximum(lam[idx] / 5.0, 1e-12)
+        worse = act[~better]
+        lam[worse] *= 8.0
+        stuck = worse[lam[worse] > 1e12]
+        flat_idx = act[flat & ~better]
+        conv[flat_idx] = True
+        done[flat_idx] = True
+        conv[idx[small]] = True
+        conv[stuck] = True  # no downhill step left: a (local) minimum
+        done[idx[small]] = True
+        done[stuck] = True
+        act = act[~done[act]]
+    return theta, conv, iters, a, cost
+
+
+#: The model "fits to the noise" when its RMSE is at most this many noise levels.
+MISFIT = 2.0
+#: A held peak stays within this many bins (1 m, or the level spacing when coarser)
+#: of the binned gradient maximum.
+HOLD = 1.0
+
+
+def has_peak(model: ThermoclineModel, val: FloatArray) -> np.ndarray:
+    """Rows of fitted values (:func:`param_names` columns) whose gradient peaks in the thermocline.
+
+    ``z_top < z_max_gradient < z_bottom`` (the three-layer model takes its peak from
+    the cubic later), and for the six-parameter model ``max_gradient`` above both
+    layer gradients.
+    """
+    if model.name == "three-layer":
+        return np.ones(val.shape[0], dtype=bool)
+    names = param_names(model)
+    col = {k: val[:, names.index(k)] for k in names}
+    with np.errstate(invalid="ignore"):
+        ok = (col["z_top"] < col["z_max_gradient"]) & (col["z_max_gradient"] < col["z_bottom"])
+        if model.name == "six-parameter":
+            ok &= (col["max_gradient"] > col["gradient_above"]) & (
+                col["max_gradient"] > col["gradient_below"]
+            )
+    return ok
+
+
+def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
+    """Refit the casts whose free fit is misfit-dominated with the peak held at ``g.z_anchor``."""
+    val, se, rss, conv, it = free
+    n = z.shape[0]
+    held = np.zeros(n, dtype=bool)
+    k = model.peak_index
+    zm = model.from_public(val[:, : len(model.params)])[:, k]
+    h = HOLD * np.maximum(g.spacing, 1.0)
+    za = np.clip(g.z_anchor, zlo, zhi)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ms = rss / np.maximum(w.sum(-1), 1e-300)
+        misfit = ~(ms <= (MISFIT * _cast_noise(g, t, w)) ** 2)
+        away = ~(np.abs(zm - za) <= h)
+    idx = np.flatnonzero(misfit & away & np.isfinite(za))
+    if not idx.size:
+        return val, se, rss, conv, it, held
+    sub = g.take(idx)
+    a = za[idx]
+    sub = Guess(
+        **{
+            **sub.__dict__,
+            "z_max": a,
+            "z_top": np.minimum(sub.z_top, a - 0.5 * sub.spacing),
+            "z_bottom": np.maximum(sub.z_bottom, a + 0.5 * sub.spacing),
+        }
+    )
+    v2, s2, r2, c2, i2 = nonlinear_fit(
+        model,
+        z[idx],
+        t[idx],
+        w[idx],
+        sub,
+        zlo[idx],
+        zhi[idx],
+        opts,
+        starts,
+        restart,
+        peak=(a - h[idx], a + h[idx]),
+    )
+    with np.errstate(invalid="ignore"):
+        take = c2 & (r2 <= (1.0 + anchor) ** 2 * rss[idx]) & has_peak(model, v2)
+    it = it.copy()
+    it[idx] += i2
+    val, se, rss, conv = val.copy(), se.copy(), rss.copy(), conv.copy()
+    pick = idx[take]
+    val[pick], se[pick], rss[pick], conv[pick] = v2[take], s2[take], r2[take], c2[take]
+    held[pick] = True
+    return val, se, rss, conv, it, held
+
+
+def _stderr_delta(
+    model: ThermoclineModel, theta: FloatArray, cov: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Public+derived values and their standard errors by the delta method."""
+
+    def full(th):
+        pub = model.to_public(th)
+        der = model.derived(pub)
+        keep = [i for i, d in enumerate(DERIVED) if d not in model.params]
+        return np.concatenate([pub, der[:, keep]], axis=-1)
+
+    val = full(theta)
+    p = theta.shape[1]
+    eps = 1e-6 * np.maximum(np.abs(theta), 1.0)
+    d = np.empty((theta.shape[0], val.shape[1], p))
+    for j in range(p):
+        tp, tm = theta.copy(), theta.copy()
+        tp[:, j] += eps[:, j]
+        tm[:, j] -= eps[:, j]
+        d[:, :, j] = (full(tp) - full(tm)) / (2 * eps[:, j : j + 1])
+    var = np.einsum("nij,njk,nik->ni", d, cov, d)
+    return val, np.sqrt(np.maximum(var, 0.0))
+
+
+def width_pairs(starts) -> tuple[tuple[float, float], ...]:
+    """Every (upper, lower) pair of the width factors, the first factor's pair first."""
+    f = [float(x) for x in starts]
+    if not f:
+        raise ValueError("starts must hold at least one width factor; found ()")
+    return ((f[0], f[0]), *((a, b) for a in f for b in f if (a, b) != (f[0], f[0])))
+
+
+def _cast_noise(g: Guess, t: FloatArray, w: FloatArray) -> FloatArray:
+    """The noise of each whole cast, else (fewer than 3 levels) of its fit window."""
+    return np.where(np.isfinite(g.noise), g.noise, noise_level(t, w))
+
+
+def _start_thetas(model, g: Guess, factors) -> FloatArray:
+    """Starting parameters, one block per factor: the guessed widths scaled by it.
+
+    A factor is a number (both widths) or a pair (upper width, lower width).
+    """
+    th0 = []
+    for f in factors:
+        fa, fb = (f, f) if np.ndim(f) == 0 else f
+        gs = Guess(
+            **{
+                **g.__dict__,
+                "z_top": g.z_max - fa * (g.z_max - g.z_top),
+                "z_bottom": g.z_max + fb * (g.z_bottom - g.z_max),
+            }
+        )
+        th0.append(model.guess(gs))
+    theta0 = np.concatenate(th0)
+    return np.where(np.isfinite(theta0), theta0, 0.0)
+
+
+def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None):
+    """Multi-start Levenberg–Marquardt of the casts of a fit window; values, errors, RSS, status."""
+    n = z.shape[0]
+    lo, hi = model.bounds(zlo, zhi, g.spacing)
+    if peak is not None:  # the gradient peak held in [peak[0], peak[1]]
+        k = model.peak_index
+        lo[:, k], hi[:, k] = np.maximum(lo[:, k], peak[0]), np.minimum(hi[:, k], peak[1])
+    theta, conv, iters, a, cost = _lm(
+        model, z, t, w, _start_thetas(model, g, starts[:1]), lo, hi, zlo, **opts
+    )
+    if len(starts) > 1:
+        # multi-start (one batch) for the casts whose first fit leaves residuals well above
+        # the noise of the data (restart=None: every cast)
+        again = np.arange(n)
+        if restart is not None:
+            with np.errstate(invalid="ignore", divide="ignore"):
+                ms = cost / np.maximum(w.sum(-1), 1e-300)
+                again = np.flatnonzero(~(ms <= (restart * _cast_noise(g, t, w)) ** 2))
+        if again.size:
+            k = len(starts) - 1
+            sub = g.take(again)
+
+            def rep(x):
+                return np.concatenate([x[again]] * k)
+
+            th2, cv2, it2, a2, c2 = _lm(
+                model,
+                rep(z),
+                rep(t),
+                rep(w),
+                _start_thetas(model, sub, starts[1:]),
+                rep(lo),
+                rep(hi),
+                rep(zlo),
+                **opts,
+            )
+            allc = np.concatenate([cost[again][None], c2.reshape(k, again.size)])
+            best = np.argmin(np.where(np.isfinite(allc), allc, np.inf), axis=0)
+            pick = (best - 1) * again.size + np.arange(again.size)
+            use = best > 0
+            iters[again] += it2.reshape(k, again.size).sum(0)
+            idx, pk = again[use], pick[use]
+            theta[idx], conv[idx], a[idx], cost[idx] = th2[pk], cv2[pk], a2[pk], c2[pk]
+    if opts["loss"] == "linear":
+        rss = cost  # the cost is the weighted residual sum of squares
+    else:
+        f, _ = model.evaluate(z, theta)
+        rss = (w * np.where(w > 0, f - t, 0.0) ** 2).sum(-1)
+    nn = (w > 0).sum(-1)
+    dof = np.maximum(nn - theta.shape[1], 1)
+    s2 = rss / dof
+    try:
+        inv = np.linalg.inv(a)
+    except np.linalg.LinAlgError:
+        inv = np.linalg.pinv(a)
+    cov = inv * s2[:, None, None]
+    val, se = _stderr_delta(model, theta, cov)
+    return val, se, rss, conv, iters
