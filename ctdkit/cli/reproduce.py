@@ -1,4 +1,4 @@
-"""``ctdkit reproduce``: regenerate the thesis's figures and tables (:mod:`ctdkit.reproduce`)."""
+"""``ctdkit reproduce``: regenerate the thesis's figures and tables (:mod:`ctdkit.thesis`)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from ctdkit.cli._common import add_common, emit_json
 
 def register(sub: Any) -> None:
     """Add the ``reproduce`` subcommand."""
-    from ctdkit.reproduce import CHAPTERS
+    from ctdkit.thesis import CHAPTERS
 
     p = sub.add_parser(
         "reproduce",
@@ -40,7 +40,7 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit reproduce``."""
-    from ctdkit.reproduce import reproduce
+    from ctdkit.thesis import reproduce
 
     if args.realisations < 1:
         raise ValueError(f"--realisations must be >= 1; found {args.realisations}")

@@ -1,4 +1,4 @@
-"""Draw the figures of :mod:`ctdkit.reproduce` (figure specs: panels of lines)."""
+"""Draw the figures of :mod:`ctdkit.thesis` (figure specs: panels of lines)."""
 
 from __future__ import annotations
 
@@ -10,11 +10,11 @@ __all__ = ["plot_figure"]
 
 
 def plot_figure(spec: Any, axes: Any = None) -> Any:
-    """Draw a :class:`ctdkit.reproduce.FigureSpec`: one Axes per panel, side by side.
+    """Draw a :class:`ctdkit.thesis.FigureSpec`: one Axes per panel, side by side.
 
     Parameters
     ----------
-    spec : ctdkit.reproduce.FigureSpec
+    spec : ctdkit.thesis.FigureSpec
         The figure: its panels of lines, or a replay (drawn by
         :func:`ctdkit.plot.plot_replay`).
     axes : sequence of Axes, optional
@@ -26,7 +26,7 @@ def plot_figure(spec: Any, axes: Any = None) -> Any:
 
     Examples
     --------
-    >>> from ctdkit.reproduce import FigureSpec, Line, Panel
+    >>> from ctdkit.thesis import FigureSpec, Line, Panel
     >>> spec = FigureSpec("5.4", "demo", "demo", (Panel((Line([2, 6], [1.0, 0.9], "ratio"),)),))
     >>> plot_figure(spec).shape
     (1,)

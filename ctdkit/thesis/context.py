@@ -1,0 +1,99 @@
+"""What the chapter steps share: the run context (data, seed, replay cache) and small helpers."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ctdkit.thesis.model import Line, Panel
+
+__all__ = [
+    "Context",
+    "base_config",
+    "faster",
+    "gradient_panel",
+    "ratio",
+    "t_converge",
+    "times",
+    "zhat_panel",
+]
+
+
+class Context:
+    """Shared inputs of the steps: data folder, seed, and a cache of replays."""
+
+    def __init__(self, data: Path | None, seed: int, realisations: int) -> None:
+        self.data, self.seed, self.realisations = data, seed, realisations
+        self._replays: dict[Any, Any] = {}
+
+    def replay(self, source: Any, config: Any, **kw: Any) -> Any:
+        """A replay of ``source``; built-in profiles are cached by (name, config, options)."""
+        from ctdkit.esc import replay
+
+        if not isinstance(source, str):  # recorded casts: not cached
+            return replay(source, config, **kw)
+        key = (source, config, tuple(sorted(kw.items())))
+        if key not in self._replays:
+            self._replays[key] = replay(source, config, **kw)
+        return self._replays[key]
+
+    def cast(self, relpath: str, leg: str | None = None) -> Any:
+        """A real cast of the data folder (one leg), or None without data."""
+        import warnings
+
+        import ctdkit
+
+        if self.data is None:
+            return None
+        path = self.data / relpath
+        if not path.exists():
+            return None
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ctdkit.CtdkitWarning)
+            ds = ctdkit.read(path)
+        return ds if leg is None else ctdkit.select_leg(ds, leg)
+
+
+def base_config(**changes: Any) -> Any:
+    """Table 6.3 at Δt = 10 ms, with ``changes``."""
+    from ctdkit.esc import ESCConfig
+
+    return ESCConfig(dt=0.01).replace(**changes)
+
+
+def times(r: Any) -> np.ndarray:
+    """Time axis of a replay [s]."""
+    return r.series["time"].values
+
+
+def t_converge(r: Any) -> float | None:
+    """Convergence time of a replay [s]; None if it never converged."""
+    return r.metrics.t_converge_s
+
+
+def ratio(slow: float | None, fast: float | None) -> float | None:
+    """``slow / fast`` (None without both or for a zero ``fast``)."""
+    return None if slow is None or fast is None or fast == 0 else slow / fast
+
+
+def faster(a: float | None, b: float | None) -> bool:
+    """Run with convergence time ``a`` converges faster than ``b`` (None = never)."""
+    return a is not None and (b is None or a < b)
+
+
+def zhat_panel(runs: Sequence[tuple[str, Any]], title: str, var: str = "z_hat") -> Panel:
+    """Ẑ (or ``var``) of each run against time, with the max-gradient depth."""
+    lines = [Line(times(r), r.series[var].values, label) for label, r in runs]
+    r0 = runs[0][1]
+    lines.append(Line(times(r0), r0.series["z_true"].values, "max-gradient depth", "k--", 1.0))
+    name = {"z_hat": "Ẑ", "z_hat_maf": "Ẑ_MAF"}.get(var, var)
+    return Panel(tuple(lines), "time [s]", f"{name} [m]", title, invert_y=True)
+
+
+def gradient_panel(items: Sequence[tuple[str, Any]], title: str) -> Panel:
+    """Gradient profiles (``GradientResult`` objects) against depth, depth down."""
+    lines = tuple(Line(g.gradient, g.depth, label, "-", 0.8) for label, g in items)
+    return Panel(lines, "−dT/dz [°C/m]", "depth [m]", title, invert_y=True)
