@@ -17,7 +17,7 @@ import time  # noqa: E402
 from collections import Counter  # noqa: E402
 
 from ctdkit import datasets  # noqa: E402
-from ctdkit.spacing import (  # noqa: E402
+from ctdkit.sensors.spacing import (  # noqa: E402
     SPACINGS_PROFILE_1,
     SPACINGS_PROFILE_2,
     sensor_count_error,

@@ -1,188 +1,223 @@
 """ctdkit: CTD profiles to thermocline knowledge, and ESC replay of thermocline tracking.
 
-The public API is re-exported here; :mod:`ctdkit.plot` is imported explicitly.
+The public API is re-exported here, grouped by concept in :data:`_API`, and
+loaded on first use (PEP 562): ``import ctdkit`` imports none of numpy,
+xarray, scipy or numba, so the command line starts fast.  :mod:`ctdkit.plot`
+is imported explicitly.  The ``ds.ctd`` accessor is registered as soon as
+xarray is imported (now, if it already is).
 """
 
 from __future__ import annotations
 
-from ctdkit import accessor as _accessor  # noqa: F401  (registers ds.ctd)
-from ctdkit import datasets, gradient, qc
-from ctdkit.binning import bin_average_array
-from ctdkit.exceptions import (
-    CtdkitError,
-    CtdkitWarning,
-    FileFormatError,
-    ProfileSchemaError,
-)
-from ctdkit.fit import ThermoclineFit, fit_thermocline
-from ctdkit.gradient import (
-    GradientResult,
-    bin_gradient,
-    first_difference,
-    moving_average_gradient,
-)
-from ctdkit.io import read, read_cnv, read_csv, read_edf, read_netcdf, read_wtr, write_netcdf
-from ctdkit.legs import find_legs
-from ctdkit.processing import (
-    clean,
-    despike,
-    median_mad,
-    qc_summary,
-    stuck_value,
-    vertical_gradient,
-    wild_edit,
-)
-from ctdkit.profile import (
-    bin_average,
-    depth_to_pressure,
-    make_profile,
-    pressure_to_depth,
-    select_leg,
-    split_legs,
-    stack_casts,
-    validate_profile,
-)
-from ctdkit.qc import (
-    FLAG_BITS,
-    QCResult,
-    despike_array,
-    median_mad_array,
-    stuck_value_array,
-    wild_edit_array,
-)
-from ctdkit.slopes import (
-    SlopeResult,
-    VehicleRecord,
-    array_slopes,
-    fit_sensor_slopes,
-    sensor_offsets,
-    simulate_vehicle,
-)
-from ctdkit.spacing import (
-    GaussianNoise,
-    GradientNoise,
-    OffsetNoise,
-    SensorCountResult,
-    SpacingResult,
-    sensor_count_error,
-    spacing_error,
-)
-from ctdkit.thermocline import mixed_layer_depth, thermocline_depth
-from ctdkit.trackers import (
-    AverageGradientBandTracker,
-    GradientThresholdTracker,
-    NewtonESC,
-    PeakGradientTracker,
-    ProfiledNewtonESC,
-    Tracker,
-)
+import importlib
+import sys
+from typing import Any
 
-__version__ = "0.1.0"
+# ---------------------------------------------------------------------------------------
+# The one table of public names: {concept: {module: names}}, in the order of the docs
+# (Dataset functions first, then the array kernels).  ``__all__``, ``dir(ctdkit)`` and the
+# lazy ``ctdkit.<name>`` lookup are all made from it.
+#
+# To export a name: add it to the tuple of its home module (add a ``"module": (...)``
+# entry, or a new concept, if needed).  Module "ctdkit" lists subpackages/submodules
+# exported as themselves (``ctdkit.qc``).  Nothing else to keep in sync; the test
+# tests/test_architecture.py::test_lazy_names_resolve imports every name.
+# ---------------------------------------------------------------------------------------
+_API: dict[str, dict[str, tuple[str, ...]]] = {
+    "Reading and writing casts": {
+        "ctdkit.io": (
+            "read",
+            "read_cnv",
+            "read_csv",
+            "read_edf",
+            "read_netcdf",
+            "read_wtr",
+            "write_netcdf",
+        ),
+    },
+    "Profiles": {
+        "ctdkit.profile": (
+            "make_profile",
+            "validate_profile",
+            "pressure_to_depth",
+            "depth_to_pressure",
+            "split_legs",
+            "select_leg",
+            "bin_average",
+            "stack_casts",
+        ),
+    },
+    "Quality control": {
+        "ctdkit.qc.dataset": (
+            "despike",
+            "wild_edit",
+            "median_mad",
+            "stuck_value",
+            "clean",
+            "qc_summary",
+        ),
+    },
+    "Vertical gradients": {
+        "ctdkit.gradient.dataset": ("vertical_gradient",),
+    },
+    "Thermocline": {
+        "ctdkit.fit": ("fit_thermocline", "ThermoclineFit"),
+        "ctdkit.thermocline": ("thermocline_depth", "mixed_layer_depth"),
+    },
+    "Sensor arrays: slopes and spacing": {
+        "ctdkit.sensors.slopes": (
+            "fit_sensor_slopes",
+            "array_slopes",
+            "sensor_offsets",
+            "simulate_vehicle",
+            "SlopeResult",
+            "VehicleRecord",
+        ),
+        "ctdkit.sensors.spacing": (
+            "sensor_count_error",
+            "spacing_error",
+            "SensorCountResult",
+            "SpacingResult",
+            "GaussianNoise",
+            "GradientNoise",
+            "OffsetNoise",
+        ),
+    },
+    "ESC replay": {
+        "ctdkit.esc": (
+            "replay",
+            "batch_replay",
+            "ESCConfig",
+            "ESCController",
+            "ESCMetrics",
+            "ReplayResult",
+        ),
+    },
+    "Thermocline trackers": {
+        "ctdkit.trackers": (
+            "track",
+            "compare",
+            "compare_suite",
+            "make_tracker",
+            "Tracker",
+            "AverageGradientBandTracker",
+            "GradientThresholdTracker",
+            "PeakGradientTracker",
+            "NewtonESC",
+            "ProfiledNewtonESC",
+            "ThesisESC",
+            "Comparison",
+            "TrackMetrics",
+            "TrackResult",
+        ),
+    },
+    "Array kernels": {
+        "ctdkit.qc.kernels": (
+            "despike_array",
+            "wild_edit_array",
+            "median_mad_array",
+            "stuck_value_array",
+            "QCResult",
+            "FLAG_BITS",
+        ),
+        "ctdkit.gradient.kernels": (
+            "first_difference",
+            "moving_average_gradient",
+            "bin_gradient",
+            "GradientResult",
+        ),
+        "ctdkit.binning": ("bin_average_array",),
+        "ctdkit.legs": ("find_legs",),
+    },
+    "Errors and warnings": {
+        "ctdkit.exceptions": (
+            "CtdkitError",
+            "CtdkitWarning",
+            "FileFormatError",
+            "ProfileSchemaError",
+        ),
+    },
+    "Submodules": {
+        "ctdkit": ("datasets", "gradient", "qc", "sensors"),
+    },
+}
 
-__all__ = [
-    "array_slopes",
-    "AverageGradientBandTracker",
-    "batch_replay",
-    "bin_average",
-    "bin_average_array",
-    "bin_gradient",
-    "clean",
-    "compare",
-    "compare_suite",
-    "Comparison",
-    "CtdkitError",
-    "CtdkitWarning",
-    "datasets",
-    "depth_to_pressure",
-    "despike",
-    "despike_array",
-    "ESCConfig",
-    "ESCController",
-    "ESCMetrics",
-    "FileFormatError",
-    "find_legs",
-    "first_difference",
-    "fit_sensor_slopes",
-    "fit_thermocline",
-    "FLAG_BITS",
-    "GaussianNoise",
-    "gradient",
-    "GradientNoise",
-    "GradientResult",
-    "GradientThresholdTracker",
-    "make_profile",
-    "make_tracker",
-    "median_mad",
-    "median_mad_array",
-    "mixed_layer_depth",
-    "moving_average_gradient",
-    "NewtonESC",
-    "OffsetNoise",
-    "PeakGradientTracker",
-    "pressure_to_depth",
-    "ProfiledNewtonESC",
-    "ProfileSchemaError",
-    "qc",
-    "qc_summary",
-    "QCResult",
-    "read",
-    "read_cnv",
-    "read_csv",
-    "read_edf",
-    "read_netcdf",
-    "read_wtr",
-    "replay",
-    "ReplayResult",
-    "select_leg",
-    "sensor_count_error",
-    "sensor_offsets",
-    "SensorCountResult",
-    "simulate_vehicle",
-    "SlopeResult",
-    "spacing_error",
-    "SpacingResult",
-    "split_legs",
-    "stack_casts",
-    "stuck_value",
-    "stuck_value_array",
-    "thermocline_depth",
-    "ThermoclineFit",
-    "ThesisESC",
-    "track",
-    "Tracker",
-    "TrackMetrics",
-    "TrackResult",
-    "validate_profile",
-    "VehicleRecord",
-    "vertical_gradient",
-    "wild_edit",
-    "wild_edit_array",
-    "write_netcdf",
-    "__version__",
-]
+#: Home module of each lazy name.
+_HOME = {
+    name: module for group in _API.values() for module, names in group.items() for name in names
+}
 
-#: Public names of :mod:`ctdkit.esc`, imported on first use (numba loads lazily).
-_ESC_NAMES = ("ESCConfig", "ESCController", "ESCMetrics", "ReplayResult", "batch_replay", "replay")
-#: Public names of :mod:`ctdkit.trackers` that need the ESC replay (loaded on first use).
-_TRACKER_NAMES = (
-    "Comparison",
-    "ThesisESC",
-    "TrackMetrics",
-    "TrackResult",
-    "compare",
-    "compare_suite",
-    "make_tracker",
-    "track",
-)
+__all__ = [*_HOME, "__version__"]
 
 
-def __getattr__(name: str):  # noqa: ANN202 - PEP 562 lazy re-exports
-    if name in _ESC_NAMES:
-        from ctdkit import esc
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
 
-        return getattr(esc, name)
-    if name in _TRACKER_NAMES:
-        from ctdkit import trackers
+    try:
+        return version("ctdkit")
+    except PackageNotFoundError:  # a source checkout that is not installed
+        return "0.1.0"
 
-        return getattr(trackers, name)
-    raise AttributeError(f"module 'ctdkit' has no attribute {name!r}")
+
+def __getattr__(name: str) -> Any:
+    """PEP 562: load a public name (or ``__version__``) from its home on first use."""
+    if name == "__version__":
+        value: Any = _version()
+    elif name in _HOME:
+        module = _HOME[name]
+        if module == "ctdkit":
+            value = importlib.import_module(f"ctdkit.{name}")
+        else:
+            value = getattr(importlib.import_module(module), name)
+    else:
+        raise AttributeError(f"module 'ctdkit' has no attribute {name!r}")
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
+
+class _AccessorOnXarrayImport:
+    """Meta-path finder that registers ``ds.ctd`` right after xarray is imported.
+
+    It finds nothing itself: on the import of ``xarray`` it takes itself off
+    :data:`sys.meta_path`, lets the normal finders make the module spec and
+    wraps that spec's loader so that :mod:`ctdkit.accessor` is imported once
+    xarray has run.
+    """
+
+    def find_spec(self, fullname: str, path: Any = None, target: Any = None) -> Any:
+        if fullname != "xarray":
+            return None
+        sys.meta_path.remove(self)
+        from importlib.util import find_spec
+
+        spec = find_spec("xarray")
+        if spec is not None and spec.loader is not None:
+            spec.loader = _ThenRegisterAccessor(spec.loader)
+        return spec
+
+
+class _ThenRegisterAccessor:
+    """Loader wrapper: run xarray's own loader, then import :mod:`ctdkit.accessor`."""
+
+    def __init__(self, loader: Any) -> None:
+        self._loader = loader
+
+    def __getattr__(self, name: str) -> Any:  # everything else: xarray's loader
+        return getattr(self._loader, name)
+
+    def create_module(self, spec: Any) -> Any:
+        return self._loader.create_module(spec)
+
+    def exec_module(self, module: Any) -> None:
+        self._loader.exec_module(module)
+        importlib.import_module("ctdkit.accessor")
+
+
+if "xarray" in sys.modules:
+    importlib.import_module("ctdkit.accessor")
+elif not any(isinstance(f, _AccessorOnXarrayImport) for f in sys.meta_path):
+    sys.meta_path.insert(0, _AccessorOnXarrayImport())

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import ndimage
 
+from ctdkit._numba import njit
 from ctdkit._typing import ArrayLike
 from ctdkit._validation import as_float_array, check_positive
 
@@ -89,46 +89,20 @@ def find_legs(depth: ArrayLike, *, min_span: float = 2.0, median_window: int = 5
     z = raw
     half = 0
     if median_window > 1 and z.size >= median_window:
+        from scipy import ndimage  # here, not at import: scipy.ndimage costs ~0.2 s
+
         z = ndimage.median_filter(raw, size=int(median_window), mode="mirror")
         half = int(median_window) // 2
 
-    turns: list[int] = []  # indices into z where a leg starts
-    dirs: list[int] = []
-    d = 0
-    imax = imin = 0
-    for i in range(1, z.size):
-        zi = z[i]
-        if d == 0:  # ties move the extreme forward: a soak before the leg is in no leg
-            if zi >= z[imax]:
-                imax = i
-            if zi <= z[imin]:
-                imin = i
-            if zi - z[imin] >= min_span:
-                turns.append(imin)
-                dirs.append(1)
-                d, imax = 1, i
-            elif z[imax] - zi >= min_span:
-                turns.append(imax)
-                dirs.append(-1)
-                d, imin = -1, i
-        elif d == 1:
-            if zi >= z[imax]:
-                imax = i
-            elif z[imax] - zi >= min_span:
-                turns.append(imax)
-                dirs.append(-1)
-                d, imin = -1, i
-        else:
-            if zi <= z[imin]:
-                imin = i
-            elif zi - z[imin] >= min_span:
-                turns.append(imin)
-                dirs.append(1)
-                d, imax = 1, i
+    turns_arr = np.empty(z.size, dtype=np.int64)  # indices into z where a leg starts
+    dirs_arr = np.empty(z.size, dtype=np.int64)
+    n_turns, d, end = (_reversals_numba or _reversals)(
+        np.ascontiguousarray(z), float(min_span), turns_arr, dirs_arr
+    )
+    turns = turns_arr[:n_turns].tolist()
+    dirs = dirs_arr[:n_turns].tolist()
     if not turns:
         return LegLabels(labels, np.zeros(0, dtype=np.int64))
-    # the last leg ends at its extreme; samples after it (a stretch < min_span) are unused
-    end = imax if d == 1 else imin
     if half:  # move each turn, and the end, to the raw extreme near the smoothed one
         turns = [
             _raw_extreme(raw, i - half, i + half + 1, sgn)
@@ -154,3 +128,46 @@ def _raw_extreme(raw: np.ndarray, lo: int, hi: int, sign: int) -> int:
     lo, hi = max(lo, 0), min(hi, raw.size)
     seg = raw[lo:hi] * sign
     return lo + int(np.flatnonzero(seg == seg.min())[-1])
+
+
+def _reversals(z, min_span, turns, dirs):  # noqa: ANN001, ANN202
+    """Hysteresis walk of :func:`find_legs` (compiled by numba when installed).
+
+    Writes the start index and direction of each leg into ``turns`` and
+    ``dirs`` (preallocated, ``z.size`` long) and returns ``(n_legs, d, end)``:
+    the number of legs, the direction of the last one (0: none) and the index
+    of its extreme, where the last leg ends (samples after it, a stretch
+    shorter than ``min_span``, are in no leg).
+    """
+    n = 0
+    d = 0
+    imax = imin = 0
+    for i in range(1, z.size):
+        zi = z[i]
+        if d == 0:  # ties move the extreme forward: a soak before the leg is in no leg
+            if zi >= z[imax]:
+                imax = i
+            if zi <= z[imin]:
+                imin = i
+            if zi - z[imin] >= min_span:
+                turns[n], dirs[n], n = imin, 1, n + 1
+                d, imax = 1, i
+            elif z[imax] - zi >= min_span:
+                turns[n], dirs[n], n = imax, -1, n + 1
+                d, imin = -1, i
+        elif d == 1:
+            if zi >= z[imax]:
+                imax = i
+            elif z[imax] - zi >= min_span:
+                turns[n], dirs[n], n = imax, -1, n + 1
+                d, imin = -1, i
+        else:
+            if zi <= z[imin]:
+                imin = i
+            elif zi - z[imin] >= min_span:
+                turns[n], dirs[n], n = imin, 1, n + 1
+                d, imax = 1, i
+    return n, d, (imax if d == 1 else imin)
+
+
+_reversals_numba = njit(_reversals)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from types import MappingProxyType
 
-__all__ = ["SAMPLE_DIM", "CAST_DIM", "DEPTH_DIM", "VARIABLES", "cf_attrs"]
+__all__ = ["SAMPLE_DIM", "CAST_DIM", "DEPTH_DIM", "VARIABLES", "ARGO_GOOD_FLAGS", "cf_attrs"]
 
 #: Dimension of raw samples in one cast (the vertical axis of unbinned data).
 SAMPLE_DIM = "sample"
@@ -17,6 +17,10 @@ SAMPLE_DIM = "sample"
 DEPTH_DIM = "depth"
 #: Dimension along which several casts are stacked.
 CAST_DIM = "cast"
+#: Argo QC flags whose values are used (0 no QC, 1 good, 2 probably good, 5 changed, 8 estimated).
+#: Here, beside the other data conventions, so that the QC layer and the readers share it
+#: without importing each other; :mod:`ctdkit.io.netcdf` re-exports it.
+ARGO_GOOD_FLAGS = (0, 1, 2, 5, 8)
 
 _BASE = {
     "temperature": {

@@ -27,3 +27,25 @@ def test_every_subcommand_has_help(run_cli):
     for name in SUBCOMMANDS:
         r = run_cli(name, "--help")
         assert r.returncode == 0 and "usage" in r.stdout
+
+
+def test_help_table_matches_each_subcommand():
+    # `ctdkit --help` comes from the table without importing the subcommands: it must say
+    # what each subcommand's own parser says
+    import argparse
+
+    from ctdkit.cli import SUBCOMMANDS, build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    registered = {c.dest: c.help for c in sub._choices_actions}
+    assert registered == {name: help_line for name, (_, help_line) in SUBCOMMANDS.items()}
+    assert all(module == f"ctdkit.cli.{name}" for name, (module, _) in SUBCOMMANDS.items())
+
+
+def test_top_level_help_and_version(run_cli):
+    r = run_cli("--help")
+    assert r.returncode == 0 and all(name in r.stdout for name in ("read", "fit", "reproduce"))
+    r = run_cli("--version")
+    assert r.returncode == 0 and r.stdout.startswith("ctdkit ")
+    r = run_cli("nope")
+    assert r.returncode == 2 and "invalid choice" in r.stderr

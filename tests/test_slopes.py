@@ -5,7 +5,7 @@ from hypothesis import strategies as st
 
 from ctdkit import datasets
 from ctdkit.analytic import ParabolaProfile, SigmoidProfile
-from ctdkit.slopes import (
+from ctdkit.sensors.slopes import (
     TABLE_5_1,
     array_slopes,
     fit_sensor_slopes,

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 import ctdkit
 from ctdkit import bin_average, datasets
 from ctdkit.analytic import ParabolaProfile, SigmoidProfile
-from ctdkit.spacing import (
+from ctdkit.sensors.spacing import (
     SPACINGS_PROFILE_1,
     SPACINGS_PROFILE_2,
     GaussianNoise,
@@ -159,7 +159,7 @@ def test_real_binned_cast(shared_data):
 def test_progress_bar_only_on_slow_terminal_runs(monkeypatch, capsys):
     import sys
 
-    import ctdkit.spacing as sp
+    import ctdkit.sensors.spacing as sp
 
     assert sum(sp._chunks(60, "x")) == 60
     assert capsys.readouterr().err == ""

@@ -3,7 +3,8 @@
 Exit status: 0 on success, 2 on usage errors (argparse), 1 on data errors with
 a one-line message on stderr (``--debug`` shows the traceback).  Each
 subcommand lives in its own module of this package with ``register(sub)``
-adding its parser (with ``set_defaults(func=run)``).
+adding its parser (with ``set_defaults(func=run)``); :data:`SUBCOMMANDS` lists
+them, and only the module of the subcommand that runs is imported.
 """
 
 from __future__ import annotations
@@ -12,43 +13,109 @@ import argparse
 import importlib
 import sys
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
+from typing import Any
 
-from ctdkit import __version__
+__all__ = ["SUBCOMMANDS", "build_parser", "main"]
 
-__all__ = ["main", "build_parser"]
+# ---------------------------------------------------------------------------------------
+# The subcommands, in ``--help`` order: name -> (module, one-line help).  ``ctdkit --help``
+# is built from this table alone; a run imports only the module of its subcommand, whose
+# ``register(sub)`` adds the full parser (with ``set_defaults(func=run)``).
+#
+# To add a subcommand: write ``ctdkit/cli/<name>.py`` with ``register(sub)`` and
+# ``run(args)``, and add one line here (the help must equal the one ``register`` gives:
+# tests/test_cli_core.py checks it).
+# ---------------------------------------------------------------------------------------
+SUBCOMMANDS: dict[str, tuple[str, str]] = {
+    "read": (
+        "ctdkit.cli.read",
+        "summarise a cast file (casts, samples, variables, depth range, metadata)",
+    ),
+    "convert": (
+        "ctdkit.cli.convert",
+        "convert a cast file to CF netCDF (lossless round trip with ctdkit.read)",
+    ),
+    "qc": (
+        "ctdkit.cli.qc",
+        "flag spikes (thesis rule, Wild Edit or median/MAD) and count flags per reason",
+    ),
+    "gradient": (
+        "ctdkit.cli.gradient",
+        "vertical temperature gradient -dT/dz (first difference, moving average or bins)",
+    ),
+    "fit": (
+        "ctdkit.cli.fit",
+        "fit a thermocline model (six-parameter, three-parameter, three-layer, tanh, "
+        "logistic) to each cast",
+    ),
+    "spacing": (
+        "ctdkit.cli.spacing",
+        "sensor count and sensor spacing error study (thesis chapter 5)",
+    ),
+    "replay": (
+        "ctdkit.cli.replay",
+        "replay ESC thermocline tracking on a cast or built-in profile",
+    ),
+    "compare": (
+        "ctdkit.cli.compare",
+        "run the thermocline trackers side by side on one field (or a suite)",
+    ),
+    "reproduce": (
+        "ctdkit.cli.reproduce",
+        "regenerate the thesis's figures and tables (PNG, results.json, REPORT.md)",
+    ),
+}
 
-#: Subcommand modules, in ``--help`` order.
-SUBCOMMANDS = (
-    "read",
-    "convert",
-    "qc",
-    "gradient",
-    "fit",
-    "spacing",
-    "replay",
-    "compare",
-    "reproduce",
-)
+
+class _Version(argparse.Action):
+    """``--version``: reads the version only when asked (importlib.metadata costs ~30 ms)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: Any) -> None:
+        super().__init__(option_strings, dest, nargs=0, help="show the version and exit")
+
+    def __call__(self, parser: argparse.ArgumentParser, *args: Any) -> None:
+        import ctdkit
+
+        print(f"ctdkit {ctdkit.__version__}")
+        parser.exit()
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``ctdkit`` argument parser with every subcommand registered."""
+def build_parser(commands: Iterable[str] | None = None) -> argparse.ArgumentParser:
+    """The ``ctdkit`` argument parser.
+
+    Parameters
+    ----------
+    commands : iterable of str, optional
+        Subcommands to register in full (their modules are imported); the
+        others only get their one-line help.  Default: every subcommand.
+    """
     parser = argparse.ArgumentParser(
         prog="ctdkit",
         description="CTD profiles to thermocline knowledge, and ESC replay of thermocline "
         "tracking.",
     )
-    parser.add_argument("--version", action="version", version=f"ctdkit {__version__}")
+    parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name in SUBCOMMANDS:
-        importlib.import_module(f"ctdkit.cli.{name}").register(sub)
+    full = set(SUBCOMMANDS if commands is None else commands)
+    for name, (module, help_line) in SUBCOMMANDS.items():
+        if name in full:
+            importlib.import_module(module).register(sub)
+        else:
+            sub.add_parser(name, help=help_line, add_help=False)
     return parser
+
+
+def _command(argv: Sequence[str]) -> str | None:
+    """The subcommand named in ``argv`` (its first non-option word), if any."""
+    return next((a for a in argv if not a.startswith("-")), None)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line with arguments ``argv``; return the exit status."""
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = _command(argv)
+    parser = build_parser([command] if command in SUBCOMMANDS else [])
     args = parser.parse_args(argv)
     debug = getattr(args, "debug", False)
     try:

@@ -17,7 +17,7 @@ from ctdkit.exceptions import FileFormatError, InsufficientDataWarning, MissingL
 from ctdkit.io._common import PathLike, open_bytes
 from ctdkit.io.columns import columns_to_cast
 from ctdkit.profile import ASSUMED_LATITUDE, add_history, pressure_to_depth, validate_profile
-from ctdkit.variables import CAST_DIM, SAMPLE_DIM, cf_attrs
+from ctdkit.variables import ARGO_GOOD_FLAGS, CAST_DIM, SAMPLE_DIM, cf_attrs
 
 __all__ = ["ARGO_GOOD_FLAGS", "ARGO_QC_ATTRS", "read_netcdf", "write_netcdf"]
 
@@ -28,8 +28,6 @@ _ENCODED = "ctdkit_encoded_attrs"
 ArgoAdjusted = Literal["prefer", "adjusted", "raw"]
 ArgoQC = Literal["keep", "mask"]
 
-#: Argo QC flags whose values are used (0 no QC, 1 good, 2 probably good, 5 changed, 8 estimated).
-ARGO_GOOD_FLAGS = (0, 1, 2, 5, 8)
 #: CF flag attributes of the Argo QC variables (``temperature_qc`` …).
 ARGO_QC_ATTRS = {
     "long_name": "Argo quality flag",

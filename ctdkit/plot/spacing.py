@@ -24,8 +24,8 @@ def plot_sensor_count(
 
     Parameters
     ----------
-    result : ctdkit.spacing.SensorCountResult
-        Output of :func:`ctdkit.spacing.sensor_count_error`.
+    result : ctdkit.sensors.spacing.SensorCountResult
+        Output of :func:`ctdkit.sensors.spacing.sensor_count_error`.
     ratio : bool, default False
         Plot ``e_ratio`` (eq. 5.10) instead of ``e_mean`` (eq. 5.9).
     annotate : bool, default True
@@ -39,7 +39,7 @@ def plot_sensor_count(
 
     Examples
     --------
-    >>> from ctdkit.spacing import sensor_count_error
+    >>> from ctdkit.sensors.spacing import sensor_count_error
     >>> from ctdkit.analytic import ParabolaProfile
     >>> ax = plot_sensor_count(sensor_count_error(ParabolaProfile(), n_realisations=2, rng=0))
     >>> ax.get_xlabel()
@@ -67,8 +67,8 @@ def plot_spacing_error(result: Any, *, ax: Any = None, label: str | None = None)
 
     Parameters
     ----------
-    result : ctdkit.spacing.SpacingResult
-        Output of :func:`ctdkit.spacing.spacing_error`.
+    result : ctdkit.sensors.spacing.SpacingResult
+        Output of :func:`ctdkit.sensors.spacing.spacing_error`.
     ax : matplotlib.axes.Axes, optional
         Axes to draw on; a new figure when None.
     label : str, optional
@@ -80,7 +80,7 @@ def plot_spacing_error(result: Any, *, ax: Any = None, label: str | None = None)
 
     Examples
     --------
-    >>> from ctdkit.spacing import spacing_error
+    >>> from ctdkit.sensors.spacing import spacing_error
     >>> from ctdkit.analytic import SigmoidProfile
     >>> r = spacing_error(SigmoidProfile.from_span("tanh", 3.5), [0.5, 1.0, 2.0], 2, rng=0)
     >>> plot_spacing_error(r).get_xlabel()
@@ -114,9 +114,9 @@ def plot_spacing_study(
 
     Parameters
     ----------
-    sensor_count : ctdkit.spacing.SensorCountResult or None
+    sensor_count : ctdkit.sensors.spacing.SensorCountResult or None
         Sensor-count study (two panels) or None.
-    spacing : sequence of ctdkit.spacing.SpacingResult
+    spacing : sequence of ctdkit.sensors.spacing.SpacingResult
         Spacing studies (one panel each).
     axes : array of matplotlib.axes.Axes, optional
         At least ``2 + len(spacing)`` axes; a new figure when None.
