@@ -124,6 +124,7 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
             "first_difference",
             "moving_average_gradient",
             "bin_gradient",
+            "bin_gradient_max",
             "GradientResult",
         ),
         "ctdkit.binning": ("bin_average_array",),

@@ -167,3 +167,49 @@ def test_large_moving_average_windows_lower_the_peak_fig_4_6():
     peak = {n: gr.moving_average_gradient(z, t, n).max_gradient for n in (10, 20, 30, 40, 50, 60)}
     assert max(peak[n] for n in (40, 50, 60)) < min(peak[n] for n in (10, 20, 30))
     assert peak[60] < 0.5 * float(prof.max_gradient())
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    spacing=st.sampled_from([0.25, 1.0, 1.6]),
+    gaps=st.booleans(),
+)
+def test_bin_gradient_max_center_is_thermocline_depth(seed, spacing, gaps):
+    # one definition of the binned-gradient maximum: label='center' gives, bit for bit, what
+    # thermocline_depth (rLakeAnalyzer thermo.depth, refine=False) reports
+    rng = np.random.default_rng(seed)
+    m = int(rng.integers(2, 150))
+    z = np.cumsum(rng.uniform(0.01, 1.5, (3, m)), axis=-1)
+    t = 20 - 5 * np.tanh((z - rng.uniform(0, 40)) / rng.uniform(0.5, 5))
+    t += rng.normal(0, 0.05, z.shape)
+    if gaps:
+        t[rng.random(t.shape) < 0.1] = np.nan
+    zt, gt = ctdkit.thermocline_depth(z, t, spacing=spacing)
+    zc, gc = gr.bin_gradient_max(z, t, spacing, label="center")
+    np.testing.assert_array_equal(zc, zt)
+    np.testing.assert_array_equal(gc, gt)
+
+
+def test_bin_gradient_max_mean_is_vertical_gradient_maximum():
+    ds = ctdkit.datasets.load("thesis-parabola")
+    g = ctdkit.vertical_gradient(ds, "bin", spacing=1.6)
+    z, gmax = gr.bin_gradient_max(ds["depth"].values, ds["temperature"].values, 1.6)
+    assert (z, gmax) == (float(g["z_max_gradient"]), float(g["max_gradient"]))
+    # the labels differ by the offset of the sample mean from the bin centre
+    zc, gc = gr.bin_gradient_max(ds["depth"].values, ds["temperature"].values, 1.6, label="center")
+    assert abs(zc - z) <= 0.8 and np.isfinite(gc)
+
+
+def test_bin_gradient_center_labels_and_bad_label():
+    z = np.array([0.1, 0.2, 1.9, 2.5])  # unevenly filled bins: mean depths 0.15, 1.9, 2.5
+    t = 20 - 0.5 * z
+    mean = gr.bin_gradient(z, t, 1.0)
+    center = gr.bin_gradient(z, t, 1.0, label="center")
+    np.testing.assert_allclose(mean.depth, [1.025, 2.2], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(mean.gradient, 0.5, rtol=1e-12)  # exact for a linear profile
+    np.testing.assert_allclose(center.depth, [1.0, 2.0], rtol=0, atol=1e-12)
+    # (19.925 - 19.05) °C over 1 m, (19.05 - 18.75) °C over 1 m
+    np.testing.assert_allclose(center.gradient, [0.875, 0.3], rtol=1e-12)
+    with pytest.raises(ValueError, match="label must be one of"):
+        gr.bin_gradient(z, t, label="centre")

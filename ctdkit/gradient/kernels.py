@@ -16,19 +16,27 @@ Three estimators, each building on the first difference:
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Literal
 
 import numpy as np
 
 from ctdkit._typing import ArrayLike, FloatArray
-from ctdkit._validation import check_positive, depth_and_values
+from ctdkit._validation import check_choice, check_positive, depth_and_values
 from ctdkit.binning import bin_edges, bin_index, bin_mean
 
 __all__ = [
+    "BIN_LABELS",
     "GradientResult",
     "bin_gradient",
+    "bin_gradient_max",
     "first_difference",
     "moving_average_gradient",
 ]
+
+
+BinLabel = Literal["mean", "center"]
+#: Choices of ``label`` in :func:`bin_gradient`: where a bin sits in depth.
+BIN_LABELS = ("mean", "center")
 
 
 def _scalar_or_array(x: np.ndarray) -> float | np.ndarray:
@@ -206,6 +214,7 @@ def bin_gradient(
     *,
     start: float | None = None,
     stop: float | None = None,
+    label: BinLabel = "mean",
 ) -> GradientResult:
     """Fixed-spacing gradient: average into depth bins of width Δ, then first difference.
 
@@ -219,19 +228,24 @@ def bin_gradient(
         Bin width Δ [m] (fig. 4.7 uses 1.6 m).
     start, stop : float, optional
         First and last bin edge [m]; see :func:`ctdkit.binning.bin_edges`.
+    label : {'mean', 'center'}, default 'mean'
+        Depth of a bin: the mean depth of its valid samples, or its centre
+        (rLakeAnalyzer's ``thermo.depth``; :func:`ctdkit.thermocline_depth`).
 
     Returns
     -------
     GradientResult
         One value between each pair of consecutive non-empty bins, at the
-        mid-point of their mean depths.
+        mid-point of their depths (empty bins are spanned).
 
     Notes
     -----
-    Each bin holds the mean temperature *and* the mean depth of its valid
-    samples (:func:`ctdkit.binning.bin_mean`); differencing the means against
-    the mean depths makes the estimate exact for a linear profile whatever the
-    sampling inside the bins.  All casts share one grid.
+    Each bin holds the mean temperature of its valid samples
+    (:func:`ctdkit.binning.bin_mean`).  With ``label='mean'`` it also holds their
+    mean depth: differencing the means against the mean depths makes the
+    estimate exact for a linear profile whatever the sampling inside the bins.
+    With ``label='center'`` the bins sit at their centres ``(k + ½)·Δ`` (exact
+    for evenly filled bins).  All casts share one grid.
 
     Examples
     --------
@@ -239,12 +253,65 @@ def bin_gradient(
     >>> r = bin_gradient(z, [20 - 0.5 * x for x in z], spacing=1.0)
     >>> r.gradient
     array([0.5, 0.5])
+    >>> bin_gradient(z, [20 - 0.5 * x for x in z], spacing=1.0, label="center").depth
+    array([1., 2.])
     """
     spacing = check_positive(spacing, "spacing")
+    check_choice(label, "label", BIN_LABELS)
     z, t = depth_and_values(depth, temperature, min_size=1)
     edges = bin_edges(z, spacing, start=start, stop=stop)
     idx = bin_index(z, edges)
     idx[~np.isfinite(t)] = -1  # a sample counts for the depth mean only where it has a temperature
-    t_bin, _ = bin_mean(idx, t, edges.size - 1)
-    z_bin, _ = bin_mean(idx, z, edges.size - 1)
+    t_bin, count = bin_mean(idx, t, edges.size - 1)
+    if label == "mean":
+        z_bin, _ = bin_mean(idx, z, edges.size - 1)
+    else:
+        z_bin = np.where(count > 0, 0.5 * (edges[:-1] + edges[1:]), np.nan)
     return replace(first_difference(z_bin, t_bin), method="bin", spacing=spacing)
+
+
+def bin_gradient_max(
+    depth: ArrayLike,
+    temperature: ArrayLike,
+    spacing: float = 1.0,
+    *,
+    label: BinLabel = "mean",
+) -> tuple[float | np.ndarray, float | np.ndarray]:
+    """Depth and value of the largest binned gradient G = −dT/dz of each cast.
+
+    The one definition of "depth of the maximum binned gradient" in ctdkit:
+    :func:`bin_gradient` (with ``label``) followed by its maximum.
+
+    Parameters
+    ----------
+    depth, temperature : array_like
+        Depth [m, positive down] and temperature [°C], shape ``(..., n)``.
+    spacing : float, default 1.0
+        Bin width Δ [m].
+    label : {'mean', 'center'}, default 'mean'
+        Depth of a bin (see :func:`bin_gradient`): ``'mean'`` is what
+        :func:`ctdkit.vertical_gradient` reports as ``z_max_gradient``;
+        ``'center'`` is rLakeAnalyzer's ``thermo.depth`` (the midpoint of the two
+        bin centres), as :func:`ctdkit.thermocline_depth` reports.
+
+    Returns
+    -------
+    depth : float or numpy.ndarray
+        Depth of the maximum [m], shape ``(...)``; NaN for a cast without a
+        finite gradient.
+    gradient : float or numpy.ndarray
+        The maximum G [°C/m].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.arange(0.0, 30.0, 0.1)
+    >>> t = 20 - 5 * np.tanh((z - 12.0) / 2)
+    >>> zc, g = bin_gradient_max(z, t, label="center")
+    >>> round(zc, 6), round(g, 2)
+    (12.0, 2.4)
+    >>> round(bin_gradient_max(z, t)[0], 2)
+    11.95
+    """
+    r = bin_gradient(depth, temperature, spacing, label=label)
+    return r.z_max_gradient, r.max_gradient
