@@ -94,11 +94,6 @@ def test_package_is_typed():
 #: (importing module, imported private thing).  Delete an entry when its fix merges: the test
 #: fails on an entry that no longer occurs, so the list cannot go stale.
 PRIVATE_ALLOWED = {
-    # owned by helper "fit": fit <- thermocline private helpers
-    ("ctdkit.fit", "ctdkit.thermocline._need"),
-    ("ctdkit.fit", "ctdkit.thermocline._succeeded"),
-    # owned by helper "fit": thermocline <- analytic._cap
-    ("ctdkit.thermocline", "ctdkit.analytic._cap"),
     # owned by helper "io": io.text <- seabird._parse_lat_lon
     ("ctdkit.io.text", "ctdkit.io.seabird._parse_lat_lon"),
     # owned by helper "esc": trackers.simulate <- the private module esc._kernel
