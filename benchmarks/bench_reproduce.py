@@ -20,7 +20,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-from ctdkit.reproduce import CHAPTERS, reproduce  # noqa: E402
+from ctdkit.thesis import CHAPTERS, reproduce, verdict_counts  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 CANDIDATES = [ROOT.parent / "shared" / "data", ROOT.parent.parent / "shared" / "data"]
@@ -46,11 +46,10 @@ def main() -> None:
         r, wall, cpu = _timed(out=out, data=data)
         n_png = len(list(Path(out).glob("*.png")))
         size = sum(p.stat().st_size for p in Path(out).iterdir()) / 1e6
-    pub = [v for v in r.values if v.thesis is not None]
     print(
         f"all chapters with figures: {wall:.1f} s wall, {cpu:.1f} s CPU; {n_png} PNG "
         f"({size:.1f} MB), {sum(len(s.tables) for s in r.steps)} tables, "
-        f"{sum(bool(v.agrees) for v in pub)}/{len(pub)} published numbers within tolerance"
+        f"verdicts {verdict_counts(r)}"
     )
     for ch in CHAPTERS:
         _, wall, _ = _timed(only=ch, data=data)

@@ -50,11 +50,12 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(result.to_dict())
         return 0
-    pub = [v for v in result.values if v.thesis is not None]
-    agree = sum(bool(v.agrees) for v in pub)
+    from ctdkit.thesis import verdict_counts
+
+    counts = ", ".join(f"{n} {k}" for k, n in verdict_counts(result).items())
     print(
-        f"{len(result.figures)} figures, {sum(len(s.tables) for s in result.steps)} tables, "
-        f"{agree}/{len(pub)} published numbers within tolerance, in {result.seconds:.1f} s"
+        f"{len(result.figures)} figures, {sum(len(s.tables) for s in result.steps)} tables; "
+        f"thesis entries: {counts}; in {result.seconds:.1f} s"
     )
     for s in result.steps:
         if s.skipped:

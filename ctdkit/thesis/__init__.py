@@ -42,8 +42,8 @@ from ctdkit.thesis.model import (
     StepResult,
     Value,
 )
-from ctdkit.thesis.published import PUBLISHED, TOLERANCE, WHY
-from ctdkit.thesis.report import report_markdown
+from ctdkit.thesis.published import ENTRIES, PUBLISHED, TOLERANCE, WHY
+from ctdkit.thesis.report import report_markdown, verdict_counts
 from ctdkit.thesis.run import CHAPTERS, Chapter, reproduce, steps
 
 __all__ = [
@@ -52,6 +52,7 @@ __all__ = [
     "CH7_CASTS",
     "CHAPTERS",
     "DEFAULT_TOLERANCE",
+    "ENTRIES",
     "MA_WINDOWS",
     "PUBLISHED",
     "TOLERANCE",
@@ -66,4 +67,5 @@ __all__ = [
     "report_markdown",
     "reproduce",
     "steps",
+    "verdict_counts",
 ]

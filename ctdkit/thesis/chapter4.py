@@ -8,9 +8,17 @@ import numpy as np
 
 from ctdkit.thesis.context import Context, gradient_panel
 from ctdkit.thesis.model import FigureSpec, Panel, StepResult, Value
-from ctdkit.thesis.published import claim, measured
+from ctdkit.thesis.published import entry, measured
 
-__all__ = ["CH4_CAST", "CH4_MIN_DEPTH", "MA_WINDOWS", "gradients"]
+__all__ = [
+    "CH4_CAST",
+    "CH4_MIN_DEPTH",
+    "MA_WINDOWS",
+    "dispersion_band",
+    "gradients",
+    "half_peak_bottom",
+    "max_change",
+]
 
 #: Real casts standing in for MARES SET: (path under --data, leg, label).
 CH4_CAST = ("ctd/SBE19plus.cnv", "up", "SBE 19plus cast (up leg, below 1 m)")
@@ -107,20 +115,22 @@ def gradients(ctx: Context) -> StepResult:
             ),
         ]
         peaks = {w: float(g.max_gradient) for w, g in ma.items()}
-        small = [peaks[w] for w in (40, 50, 60) if w in peaks]
-        large = [peaks[w] for w in (10, 20, 30) if w in peaks]
-        if small and large:
-            values.append(
-                claim(
-                    f"fig_4_6.wide_windows_lower_peak_{tag}",
-                    "fig. 4.6",
-                    f"windows of 40–60 points give a lower peak than 10–30 ({label})",
-                    max(small) < min(large),
-                    why="peaks by window: "
-                    + ", ".join(f"{w}: {v:.3f}" for w, v in peaks.items())
-                    + " °C/m",
-                )
-            )
+        bottoms = {w: half_peak_bottom(g.depth, g.gradient) for w, g in ma.items()}
+        wide, narrow = [w for w in (40, 50, 60) if w in ma], [w for w in (10, 20, 30) if w in ma]
+        if wide and narrow:
+            peak_txt = ", ".join(f"{w}: {v:.3f}" for w, v in peaks.items()) + " °C/m"
+            bottom_txt = ", ".join(f"{w}: {v:.1f}" for w, v in bottoms.items()) + " m"
+            lower = max(peaks[w] for w in wide) < min(peaks[w] for w in narrow)
+            deeper = min(bottoms[w] for w in wide) > max(bottoms[w] for w in narrow)
+            values += [
+                entry(f"fig_4_6.wide_windows_lower_peak_{tag}", lower, peaks=peak_txt),
+                entry(f"fig_4_6.wide_windows_deeper_bottom_{tag}", deeper, bottoms=bottom_txt),
+            ]
+            if k == 1:
+                bottom = float(np.mean([bottoms[w] for w in wide]))
+                values.append(entry("fig_4_6.bottom_18m", bottom, bottoms=bottom_txt))
+        if k == 1:
+            values.append(entry("sec_4_2_1.max_variation", max_change(zc, tc, 5.0) / 5.0))
         if k == 0:
             true_max = float(prof.max_gradient())
             values.append(
@@ -132,20 +142,18 @@ def gradients(ctx: Context) -> StepResult:
                     "°C/m",
                 )
             )
-            err = {
-                "first difference": abs(float(fd.max_gradient) - true_max),
-                "1.6 m bins": abs(float(bg.max_gradient) - true_max),
-                "two sensors": abs(float(two.max_gradient) - true_max),
-            }
-            values.append(
-                claim(
-                    "fig_4_8.two_sensors_beat_single",
-                    "fig. 4.8",
-                    "two sensors 1 m apart estimate the peak better than a single "
-                    "sensor's first difference",
-                    err["two sensors"] < err["first difference"],
-                )
-            )
+            single = abs(float(fd.max_gradient) - true_max)
+            pair = abs(float(two.max_gradient) - true_max)
+            lo, hi = dispersion_band(fd.depth, fd.gradient, 1.0)
+            values += [
+                entry("fig_4_8.two_sensors_beat_single", pair < single, two=pair, single=single),
+                entry(
+                    "fig_4_4.dispersion_band",
+                    lo >= 12.0 and hi <= 20.5,
+                    band=f"{lo:.1f}–{hi:.1f} m",
+                ),
+                entry("fig_4_4.layers_0_12_5_and_20_30", None),
+            ]
     if real is None:
         skipped_note = "real cast panels skipped: no --data (the thesis's MARES SET is unavailable)"
     else:
@@ -161,3 +169,63 @@ def gradients(ctx: Context) -> StepResult:
     return StepResult(
         "gradients (fig. 4.4–4.8)", "chapter4", specs, tuple(values), skipped=skipped_note
     )
+
+
+def half_peak_bottom(depth: Any, gradient: Any) -> float:
+    """Deepest depth below the peak reached before the gradient falls under half the peak [m].
+
+    The "bottom of the thermocline" a smoothed gradient suggests (fig. 4.6).
+
+    Examples
+    --------
+    >>> half_peak_bottom([10, 11, 12, 13, 14], [0.1, 1.0, 0.6, 0.4, 0.1])
+    12.0
+    """
+    z, g = np.asarray(depth, dtype=float), np.asarray(gradient, dtype=float)
+    order = np.argsort(z)
+    z, g = z[order], g[order]
+    i = int(np.nanargmax(g))
+    below = ~(g[i:] >= 0.5 * g[i])  # NaN counts as below
+    n = int(np.argmax(below)) if below.any() else below.size
+    return float(z[i + max(n, 1) - 1])
+
+
+def dispersion_band(depth: Any, gradient: Any, window: float) -> tuple[float, float]:
+    """Shallowest and deepest depth where the running std of ``gradient`` exceeds half its maximum.
+
+    The running standard deviation is taken over ``window`` metres of
+    samples (fig. 4.4: where the first difference disperses).
+
+    Examples
+    --------
+    >>> z = np.arange(0.0, 30.0, 0.15)
+    >>> g = np.where((z > 12) & (z < 18), np.cos(40 * z), 0.0)
+    >>> lo, hi = dispersion_band(z, g, 1.0)
+    >>> 11.5 < lo < 12.5 and 17.5 < hi < 18.5
+    True
+    """
+    z, g = np.asarray(depth, dtype=float), np.asarray(gradient, dtype=float)
+    order = np.argsort(z)
+    z, g = z[order], g[order]
+    step = float(np.median(np.diff(z)))
+    n = max(3, int(round(window / step)))
+    kernel = np.ones(n) / n
+    mean = np.convolve(g, kernel, mode="same")
+    std = np.sqrt(np.maximum(np.convolve(g * g, kernel, mode="same") - mean**2, 0.0))
+    inside = z[std > 0.5 * std.max()]
+    return float(inside.min()), float(inside.max())
+
+
+def max_change(depth: Any, temperature: Any, over: float) -> float:
+    """Largest temperature change over any ``over`` metres of a cast [°C] (§4.2.1).
+
+    Examples
+    --------
+    >>> max_change([0, 5, 10, 15], [20, 19, 16, 15.5], 5.0)
+    3.0
+    """
+    z, t = np.asarray(depth, dtype=float), np.asarray(temperature, dtype=float)
+    order = np.argsort(z)
+    z, t = z[order], t[order]
+    ok = z + over <= z[-1]
+    return float(np.max(np.abs(t[ok] - np.interp(z[ok] + over, z, t))))

@@ -6,7 +6,7 @@ import numpy as np
 
 from ctdkit.thesis.context import Context
 from ctdkit.thesis.model import FigureSpec, Line, Panel, StepResult, Value
-from ctdkit.thesis.published import claim, measured, published_value
+from ctdkit.thesis.published import entry
 
 __all__ = ["sensors"]
 
@@ -21,18 +21,13 @@ def sensors(ctx: Context) -> StepResult:
     values: list[Value] = []
     table = []
     for n, s, e, q in zip(count.n_sensors, count.spacing, count.e_mean, count.e_ratio, strict=True):
-        values.append(published_value(f"table_5_1.spacing_n{n}", float(s)))
+        values.append(entry(f"table_5_1.spacing_n{n}", float(s)))
         table.append({"n": int(n), "spacing_m": float(s), "e_mean": float(e), "e_ratio": float(q)})
     ratio = dict(zip(count.n_sensors.tolist(), count.e_ratio.tolist(), strict=True))
     values += [
-        published_value("fig_5_4.improvement_2_to_6", 1.0 - ratio[6]),
-        published_value("fig_5_5.e_ratio_3", ratio[3]),
-        claim(
-            "fig_5_3.more_sensors_less_error",
-            "fig. 5.3",
-            "more sensors give a lower mean error",
-            bool(np.all(np.diff(count.e_mean) <= 1e-15)),
-        ),
+        entry("fig_5_4.improvement_2_to_6", 1.0 - ratio[6]),
+        entry("fig_5_5.e_ratio_3", ratio[3]),
+        entry("fig_5_3.more_sensors_less_error", bool(np.all(np.diff(count.e_mean) <= 1e-15))),
     ]
     # fig. 5.5: three readings — the middle one shifted in T keeps a1; moved in z changes it
     z_even, z_moved = np.array([0.0, 0.5, 1.0]), np.array([0.0, 0.3, 1.0])
@@ -43,43 +38,31 @@ def sensors(ctx: Context) -> StepResult:
         "P3: middle sensor moved": fit_sensor_slopes(t_shift, z_moved),
     }
     a1 = {k: float(f.dtdz) for k, f in fits.items()}
+    p1, p2, p3 = a1.values()
     values += [
-        claim(
-            "fig_5_5.a1_same_middle_shift",
-            "fig. 5.5",
-            "a1 is the same when only the middle reading changes (P1 vs P2)",
-            abs(a1["P1: on the line"] - a1["P2: middle T shifted"]) < 1e-12,
-        ),
-        claim(
-            "fig_5_5.a1_changes_when_moved",
-            "fig. 5.5",
-            "moving the middle sensor changes a1 (P3; thesis a1 = 1.0132 on its own data)",
-            abs(a1["P3: middle sensor moved"] - a1["P1: on the line"]) > 1e-3,
-        ),
-        measured(
-            "fig_5_5.a1_moved",
-            "fig. 5.5",
-            "a1 of P3 on our example readings",
-            a1["P3: middle sensor moved"],
-            "°C/m",
-        ),
+        entry("fig_5_5.a1_same_middle_shift", abs(p1 - p2) < 1e-12),
+        entry("fig_5_5.a1_changes_when_moved", abs(p3 - p1) > 1e-3),
+        entry("fig_5_5.a1_p3", p3),
     ]
     studies = []
-    for key, prof, label in (
-        ("fig_5_7", logistic, "profile 1 (logistic, span 6 m)"),
-        ("fig_5_8", tanh, "profile 2 (tanh, span 3.5 m)"),
+    for key, prof, label, thesis_best in (
+        ("fig_5_7", logistic, "profile 1 (logistic, span 6 m)", 1.75),
+        ("fig_5_8", tanh, "profile 2 (tanh, span 3.5 m)", 1.0),
     ):
         r = spacing_error(prof, thesis_spacings(prof.span), ctx.realisations, rng=ctx.seed)
         left, right = r.margins(0.5 * float(r.errors[0]))
+        i_best = int(np.argmin(r.errors))
+        i_thesis = int(np.argmin(np.abs(r.spacings - thesis_best)))
+        sem = float(r.errors_std[i_best]) / np.sqrt(r.n_realisations)
         values += [
-            published_value(f"{key}.best_spacing", r.best_spacing),
-            claim(
-                f"{key}.flatter_right",
-                key.replace("fig_", "fig. ").replace("_", "."),
-                "the error curve is flatter right of the optimum (margins at half the "
-                "smallest-spacing error)",
-                right > left,
+            entry(
+                f"{key}.best_spacing",
+                r.best_spacing,
+                e_best=float(r.errors[i_best]),
+                e_thesis=float(r.errors[i_thesis]),
+                sem=sem,
             ),
+            entry(f"{key}.flatter_right", right > left),
         ]
         studies.append((key, label, r))
     z = np.linspace(0.0, 30.0, 601)

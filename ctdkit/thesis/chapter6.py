@@ -7,16 +7,37 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.thesis.context import Context, base_config, faster, ratio, t_converge, times, zhat_panel
-from ctdkit.thesis.model import FigureSpec, Line, Panel, StepResult
-from ctdkit.thesis.published import PUBLISHED, claim, measured, published_value
-
-__all__ = ["esc_blocks", "maf_energy", "vehicle"]
-
-_PHASE_WHY = (
-    "the thesis's Φ = −31° is the lag of vehicle + HPF; in ctdkit's A1 sin(ωt − Φ) the sine "
-    "that lags by 31° is phi = +31° (phi = −31° would add lead and slow the loop)"
+from ctdkit.thesis.context import (
+    THESIS_NOISE,
+    Context,
+    base_config,
+    faster,
+    final_scheme,
+    ratio,
+    settle_time,
+    t_converge,
+    times,
+    zhat_panel,
 )
+from ctdkit.thesis.model import FigureSpec, Line, Panel, StepResult
+from ctdkit.thesis.published import PUBLISHED, entry, measured
+
+__all__ = [
+    "LIMIT_AMPLITUDES",
+    "PHI_DEGREES",
+    "STEADY_WINDOW",
+    "esc_blocks",
+    "maf_energy",
+    "settling_time",
+    "vehicle",
+]
+
+#: Φ of fig. 6.13 and §6.3.2 [°, lag]: ctdkit's phi = +Φ in A1 sin(ωt − phi).
+PHI_DEGREES = (0, 10, 20, 31)
+#: A1 = A2 of fig. 6.23 (the thesis's stability limit first) and beyond it.
+LIMIT_AMPLITUDES = (2.75, 3.5, 5.0, 7.5, 10.0)
+#: Final part of each table 6.2 mission counted as steady state [s] (20, 60, 180 periods).
+STEADY_WINDOW = 1800.0
 
 
 # --------------------------------------------------------------------------- chapter 6
@@ -31,6 +52,26 @@ def _vehicle_run(ctx: Context, period: float, k_pid: float, duration: float = 12
     """The vehicle following Ẑ + A2 sin ωt with Ẑ held at 15 m (K_ζ = 0, flat field)."""
     cfg = base_config(omega=2 * math.pi / period, k_pid=k_pid, k_zeta=0.0)
     return ctx.replay("thesis-parabola", cfg, duration=duration, start_depth=15.0)
+
+
+def settling_time(kp: float, tolerance: float = 0.02, dt: float = 0.01) -> float:
+    """2 % settling time of a 1 m reference step through :class:`ctdkit.esc.VehicleModel` [s].
+
+    Examples
+    --------
+    >>> round(settling_time(5.0), 1)   # Kp = 5: first order, k = 0.086·5, ln(50)/k
+    9.1
+    """
+    from ctdkit.esc import VehicleModel
+
+    model = VehicleModel(kp, dt)
+    x = model.initial_state(0.0)
+    z = np.empty(int(round(60.0 / dt)))
+    for i in range(z.size):
+        x = model.step(x, 1.0)
+        z[i] = x[0]
+    outside = np.flatnonzero(np.abs(z - 1.0) > tolerance)
+    return 0.0 if outside.size == 0 else float((outside[-1] + 1) * dt)
 
 
 def _response(r: Any) -> tuple[float, float]:
@@ -67,50 +108,32 @@ def vehicle(ctx: Context) -> StepResult:
     }
     phi_g = closed_loop_phase(25.0, 0.2094)
     phi_h = float(np.degrees(np.angle(highpass_response(0.2094, 0.02094))))
+    g10, p10 = resp[(10, 1.0)]
+    (g20, p20), (g30, p30), (_, p30_25) = resp[(20, 1.0)], resp[(30, 1.0)], resp[(30, 5.0)]
     values = [
-        published_value("eq_6_7.phase_kp25", phi_g),
-        published_value("sec_6_3_2.phase_kp5_T20", closed_loop_phase(5.0, 2 * math.pi / 20)),
-        published_value("eq_6_8.phase_hpf", phi_h),
-        published_value("eq_6_9.phase_total", phi_g + phi_h),
-        measured(
-            "fig_6_4.gain_kp5_T10",
-            "fig. 6.4",
-            "vehicle gain |Z/Zref|, Kp = 5, T = 10 s",
-            resp[(10, 1.0)][0],
+        entry("sec_6_1.settling_kp5", settling_time(5.0)),
+        entry("fig_6_4.attenuated_T10", g10 < 1 / math.sqrt(2), gain=g10, phase=p10),
+        entry(
+            "fig_6_5.T20_more_lag_and_attenuation",
+            p20 < p30 and g20 < g30,
+            g20=g20,
+            p20=p20,
+            g30=g30,
+            p30=p30,
         ),
+        entry("fig_6_6.kp25_less_lag", abs(p30_25) < abs(p30), p5=p30, p25=p30_25),
+        entry("eq_6_7.phase_kp25", phi_g),
+        entry("sec_6_3_2.phase_kp5_T20", closed_loop_phase(5.0, 2 * math.pi / 20)),
+        entry("eq_6_8.phase_hpf", phi_h),
+        entry("eq_6_9.phase_total", phi_g + phi_h),
         measured(
-            "fig_6_4.phase_kp5_T10",
-            "fig. 6.4",
-            "vehicle phase (simulated), Kp = 5, T = 10 s",
-            resp[(10, 1.0)][1],
-            "°",
+            "fig_6_4.gain_kp5_T10", "fig. 6.4", "vehicle gain |Z/Zref|, Kp = 5, T = 10 s", g10
         ),
+        measured("fig_6_4.phase_kp5_T10", "fig. 6.4", "vehicle phase, Kp = 5, T = 10 s", p10, "°"),
+        measured("fig_6_5.phase_kp5_T20", "fig. 6.5", "vehicle phase, Kp = 5, T = 20 s", p20, "°"),
+        measured("fig_6_5.phase_kp5_T30", "fig. 6.5", "vehicle phase, Kp = 5, T = 30 s", p30, "°"),
         measured(
-            "fig_6_5.phase_kp5_T20_simulated",
-            "fig. 6.5",
-            "vehicle phase (simulated), Kp = 5, T = 20 s",
-            resp[(20, 1.0)][1],
-            "°",
-        ),
-        measured(
-            "fig_6_5.phase_kp5_T30_simulated",
-            "fig. 6.5",
-            "vehicle phase (simulated), Kp = 5, T = 30 s",
-            resp[(30, 1.0)][1],
-            "°",
-        ),
-        measured(
-            "fig_6_6.phase_kp25_T30_simulated",
-            "fig. 6.6",
-            "vehicle phase (simulated), Kp = 25, T = 30 s",
-            resp[(30, 5.0)][1],
-            "°",
-        ),
-        claim(
-            "fig_6_5.T30_less_lag_than_T20",
-            "fig. 6.5",
-            "T = 30 s lags less than T = 20 s (Kp = 5)",
-            abs(resp[(30, 1.0)][1]) < abs(resp[(20, 1.0)][1]),
+            "fig_6_6.phase_kp25_T30", "fig. 6.6", "vehicle phase, Kp = 25, T = 30 s", p30_25, "°"
         ),
     ]
     par = datasets.analytic("thesis-parabola")
@@ -226,199 +249,161 @@ def esc_blocks(ctx: Context) -> StepResult:
 
     ref = run()
     hp100 = run(omega_h=om / 100)
-    left = ctx.replay(par, base, duration=300.0)
-    right = ctx.replay(par, base, duration=300.0, start_depth=20.0)
+    # fig. 6.10: open loop, the offset held (K_ζ = 0), the sine not clipped at the surface
+    open_cfg = base_config(k_zeta=0.0, z_top=-1.5)
+    left = ctx.replay(par, open_cfg, duration=300.0, start_depth=0.0)
+    right = ctx.replay(par, open_cfg, duration=300.0, start_depth=20.0)
     slow_cfg = base_config(k_pid=1.0, omega=2 * math.pi / 20)
-    phi0 = ctx.replay(par, slow_cfg, duration=dur)
-    phi31 = ctx.replay(par, slow_cfg.replace(phi=math.radians(31.0)), duration=dur)
+    phis = {
+        deg: ctx.replay(par, slow_cfg.replace(phi=math.radians(deg)), duration=dur)
+        for deg in PHI_DEGREES
+    }
     w3, w13 = run(omega=3 * om), run(omega=om / 3)
     a1_1, a1_01 = run(a1=1.0), run(a1=0.1)
-    half, both = run(a1=0.25, k_zeta=20.0), run(a1=1.0, k_zeta=20.0)
+    half, both, both_down = (
+        run(a1=0.25, k_zeta=20.0),
+        run(a1=1.0, k_zeta=20.0),
+        run(a1=0.25, k_zeta=5.0),
+    )
     a2_02, a2_2 = run(a2=0.2), run(a2=2.0)
     scheme2 = run(a1=0.25, a2=2.0)
-    limit = run(a1=2.75, a2=2.75)
-
-    def first_mean_xi(r: Any) -> float:
-        # after the high-pass start-up transient (its state starts at 0): periods 2 and 3
-        t = times(r)
-        keep = (t >= base.period) & (t < 3 * base.period)
-        return float(np.mean(r.series["xi"].values[keep]))
+    limits = {a: run(a1=a, a2=a) for a in LIMIT_AMPLITUDES}
 
     def overshoot(r: Any) -> float:
-        zh = r.series["z_hat"].values
-        return float(zh.max() - r.metrics.z_true)
+        return float(r.series["z_hat"].values.max() - r.metrics.z_true)
 
-    def excursion(r: Any) -> float:
+    def travel(r: Any) -> float:
         t, z = times(r), r.series["z"].values
         last = z[t >= t[-1] - 200.0]
         return float(last.max() - last.min())
+
+    def hpf_settled(r: Any) -> float:
+        # the period-mean of the HPF output: its start-up offset decays with 1/ω_h
+        t, h = times(r), r.series["hpf"].values
+        n = max(1, int(round(r.config.period / float(t[1] - t[0]))))
+        pm = np.abs(np.convolve(h, np.ones(n) / n, mode="valid"))
+        return float(t[n - 1 + np.flatnonzero(pm > 0.1 * pm.max())[-1]])
+
+    def demodulation(r: Any) -> dict[str, float]:
+        t = times(r)
+        keep = t >= 60.0
+        om_r = r.config.omega
+        _, ph = _sine_fit(t[keep], r.series["hpf"].values[keep], om_r)
+        _, ps = _sine_fit(t[keep], np.sin(om_r * t[keep]), om_r)
+        xi = r.series["xi"].values[keep]
+        return {
+            "phase": (ph - ps + 180.0) % 360.0 - 180.0,
+            "mean": float(np.mean(xi)),
+            "integral": float(np.sum(xi) * (t[1] - t[0])),
+        }
 
     tc = {
         k: t_converge(r)
         for k, r in {
             "ref": ref,
             "hp100": hp100,
-            "phi0": phi0,
-            "phi31": phi31,
             "w3": w3,
             "w13": w13,
             "a1_1": a1_1,
             "a1_01": a1_01,
             "both": both,
+            "both_down": both_down,
             "a2_02": a2_02,
             "a2_2": a2_2,
             "scheme2": scheme2,
         }.items()
     }
+    t_phi = {deg: t_converge(r) for deg, r in phis.items()}
+    t_lim = {a: t_converge(r) for a, r in limits.items()}
+    dl, dr = demodulation(left), demodulation(right)
+    phi_ok = all(t is not None for t in t_phi.values())
+    phi_spread = phi_ok and max(t_phi.values()) <= 1.5 * min(t_phi.values())  # type: ignore[type-var]
     diff_half = float(np.max(np.abs(half.series["z_hat"].values - ref.series["z_hat"].values)))
     values = [
-        measured(
-            "fig_6_31.t_converge",
-            "fig. 6.9",
-            "convergence time, table 6.3 (ω_h = ω/10)",
-            tc["ref"],
-            "s",
+        measured("fig_6_9.t_converge", "fig. 6.9", "convergence time, table 6.3", tc["ref"], "s"),
+        entry(
+            "fig_6_8.wh100_slower",
+            hpf_settled(hp100) > hpf_settled(ref),
+            t10=hpf_settled(ref),
+            t100=hpf_settled(hp100),
         ),
-        claim(
-            "fig_6_9.wh10_faster",
-            "fig. 6.9",
-            "ω_h = ω/10 converges faster than ω/100",
-            faster(tc["ref"], tc["hp100"]),
+        entry(
+            "fig_6_9.wh10_faster", faster(tc["ref"], tc["hp100"]), t10=tc["ref"], t100=tc["hp100"]
         ),
-        claim(
+        entry(
+            "fig_6_9.wh10_less_oscillation",
+            overshoot(ref) < overshoot(hp100),
+            o10=overshoot(ref),
+            o100=overshoot(hp100),
+        ),
+        entry(
             "fig_6_11.left_positive",
-            "fig. 6.11",
-            "left of the optimum the demodulated product is positive and Ẑ increases",
-            first_mean_xi(left) > 0 and left.series["z_hat"].values[-1] > base.z_top,
+            abs(dl["phase"]) < 90 and dl["mean"] > 0 and dl["integral"] > 0,
+            **dl,
         ),
-        claim(
+        entry(
             "fig_6_12.right_negative",
-            "fig. 6.12",
-            "right of the optimum the product is negative and Ẑ decreases",
-            first_mean_xi(right) < 0 and right.series["z_hat"].values[-1] < 20.0,
-            why="judged over periods 2–3: the high-pass filter starts from 0, so its start-up "
-            "transient first pushes Ẑ deeper (to ≈ 24.8 m) before it turns back",
+            abs(dr["phase"]) > 90 and dr["mean"] < 0 and dr["integral"] < 0,
+            **dr,
         ),
-        measured(
-            "fig_6_13.t_converge_phi0",
-            "fig. 6.13",
-            "convergence time, Φ = 0 (Kp = 5, T = 20 s)",
-            tc["phi0"],
-            "s",
+        entry("fig_6_13.phi31_faster", faster(t_phi[31], t_phi[0]), t0=t_phi[0], t31=t_phi[31]),
+        entry(
+            "sec_6_3_2.phi_minimum_impact",
+            phi_spread,
+            times=", ".join(f"{t:.1f} (Φ = −{d}°)" for d, t in t_phi.items() if t is not None),
         ),
-        measured(
-            "fig_6_13.t_converge_phi31",
-            "fig. 6.13",
-            "convergence time, Φ = −31° (ctdkit phi = +31°)",
-            tc["phi31"],
-            "s",
-            why=_PHASE_WHY,
-        ),
-        claim(
-            "fig_6_13.phi31_faster",
-            "fig. 6.13",
-            "Φ = −31° reaches the steady state faster than Φ = 0 (Kp = 5, T = 20 s)",
-            faster(tc["phi31"], tc["phi0"]),
-            why=_PHASE_WHY,
-        ),
-        claim(
-            "fig_6_14.3w_slower",
-            "fig. 6.14",
-            "ω = 3·ω_ESC converges more slowly",
-            faster(tc["ref"], tc["w3"]),
-        ),
-        measured(
-            "fig_6_15.overshoot_w",
-            "fig. 6.15",
-            "Ẑ overshoot beyond 15 m, ω_ESC",
-            overshoot(ref),
-            "m",
-        ),
-        measured(
-            "fig_6_15.overshoot_w3",
-            "fig. 6.15",
-            "Ẑ overshoot beyond 15 m, ω_ESC/3",
-            overshoot(w13),
-            "m",
-        ),
-        claim(
+        entry("fig_6_14.3w_slower", faster(tc["ref"], tc["w3"]), t1=tc["ref"], t3=tc["w3"]),
+        entry(
             "fig_6_15.w_third_oscillates",
-            "fig. 6.15",
-            "ω = ω_ESC/3 oscillates more",
             overshoot(w13) > overshoot(ref),
+            o1=overshoot(ref),
+            o3=overshoot(w13),
         ),
-        claim(
-            "fig_6_16.a1_1_faster",
-            "fig. 6.16",
-            "A1 = 1 converges faster than 0.5",
-            faster(tc["a1_1"], tc["ref"]),
+        entry("fig_6_15.w_third_slower", faster(tc["ref"], tc["w13"]), t1=tc["ref"], t3=tc["w13"]),
+        entry("fig_6_16.a1_1_faster", faster(tc["a1_1"], tc["ref"])),
+        entry("fig_6_16.speedup_a1_x2", ratio(tc["ref"], tc["a1_1"])),
+        entry("fig_6_17.a1_01_slower", faster(tc["ref"], tc["a1_01"])),
+        entry(
+            "fig_6_17.slowdown_a1_x5",
+            ratio(tc["a1_01"], tc["ref"]),
+            t05=tc["ref"],
+            t01=tc["a1_01"],
         ),
-        published_value("fig_6_16.speedup_a1_x2", ratio(tc["ref"], tc["a1_1"])),
-        claim(
-            "fig_6_17.a1_01_slower",
-            "fig. 6.17",
-            "A1 = 0.1 converges more slowly",
-            faster(tc["ref"], tc["a1_01"]),
+        entry("fig_6_18.a1_kzeta_trade", diff_half),
+        entry("fig_6_18.both_up_faster", faster(tc["both"], tc["ref"])),
+        entry("fig_6_18.both_down_slower", faster(tc["ref"], tc["both_down"])),
+        entry("fig_6_19.a2_02_slower", faster(tc["ref"], tc["a2_02"])),
+        entry(
+            "fig_6_19.slowdown_a2_x5",
+            ratio(tc["a2_02"], tc["ref"]),
+            t1=tc["ref"],
+            t02=tc["a2_02"],
         ),
-        published_value("fig_6_18.max_diff_a1_half_kzeta_x2", diff_half),
-        claim(
-            "fig_6_18.both_up_faster",
-            "fig. 6.18",
-            "A1 and K_ζ both doubled is faster",
-            faster(tc["both"], tc["ref"]),
-        ),
-        claim(
-            "fig_6_19.a2_02_slower",
-            "fig. 6.19",
-            "A2 = 0.2 converges more slowly",
-            faster(tc["ref"], tc["a2_02"]),
-        ),
-        claim(
-            "fig_6_20.a2_2_faster",
-            "fig. 6.20",
-            "A2 = 2 converges faster",
-            faster(tc["a2_2"], tc["ref"]),
-        ),
-        published_value("fig_6_20.speedup_a2_x2", ratio(tc["ref"], tc["a2_2"])),
-        measured(
-            "fig_6_21.t_converge_scheme2",
-            "fig. 6.21",
-            "convergence time, A1 = 0.25, A2 = 2",
-            tc["scheme2"],
-            "s",
-        ),
-        claim(
+        entry("fig_6_20.a2_2_faster", faster(tc["a2_2"], tc["ref"])),
+        entry("fig_6_20.speedup_a2_x2", ratio(tc["ref"], tc["a2_2"])),
+        entry("sec_6_4_2.travel_a2_2", travel(scheme2), travel1=travel(ref)),
+        entry(
             "fig_6_21.same_time",
-            "fig. 6.21",
-            "(A1, A2) = (0.5, 1) and (0.25, 2) converge at about the same time (±20 %)",
-            tc["ref"] is not None
-            and tc["scheme2"] is not None
-            and abs(tc["scheme2"] - tc["ref"]) <= 0.2 * tc["ref"],
+            ratio(tc["scheme2"], tc["ref"]),
+            t1=tc["ref"],
+            t2=tc["scheme2"],
         ),
-        measured(
-            "fig_6_21.excursion_scheme1",
-            "fig. 6.21",
-            "vertical excursion, A2 = 1",
-            excursion(ref),
-            "m",
+        entry(
+            "fig_6_21.a2_more_energy",
+            scheme2.metrics.energy_J > ref.metrics.energy_J,
+            e1=ref.metrics.energy_J,
+            e2=scheme2.metrics.energy_J,
         ),
-        measured(
-            "fig_6_21.excursion_scheme2",
-            "fig. 6.21",
-            "vertical excursion, A2 = 2",
-            excursion(scheme2),
-            "m",
-        ),
-        measured(
-            "fig_6_23.final_error",
-            "fig. 6.23",
-            "final |Ẑ_MAF − 15 m|, A1 = A2 = 2.75",
-            abs(limit.metrics.z_hat_maf_final - limit.metrics.z_true),
-            "m",
+        entry(
+            "fig_6_23.stability_limit",
+            t_lim[LIMIT_AMPLITUDES[0]] is not None
+            and all(t_lim[a] is None for a in LIMIT_AMPLITUDES[1:]),
+            times=", ".join(
+                f"{a:g}: " + ("never" if t is None else f"{t:.1f} s") for a, t in t_lim.items()
+            ),
         ),
     ]
-    t_l = times(left)
-    sine = base.a1 * np.sin(om * t_l)
+    sine = base.a1 * np.sin(om * times(left))
     demod = lambda r, title: Panel(  # noqa: E731
         (
             Line(times(r), r.series["hpf"].values, "HPF output"),
@@ -435,6 +420,16 @@ def esc_blocks(ctx: Context) -> StepResult:
         "[°C/m]",
         title,
     )
+
+    def integral(r: Any, title: str) -> Panel:
+        t = times(r)
+        return Panel(
+            (Line(t, np.cumsum(r.series["xi"].values) * (t[1] - t[0]), "∫ξ dt (open loop)"),),
+            "time [s]",
+            "integral of the product [°C/m·s]",
+            title,
+        )
+
     figs = (
         FigureSpec(
             "6.8",
@@ -461,26 +456,26 @@ def esc_blocks(ctx: Context) -> StepResult:
         FigureSpec(
             "6.11",
             "left_of_optimum",
-            "Start left of the optimum (z_top)",
+            "Left of the optimum: offset 0 m, open loop (fig. 6.10)",
             (
                 demod(left, "(a) demodulation"),
-                zhat_panel([("Ẑ", left)], "(b) integration"),
+                integral(left, "(b) integration"),
             ),
         ),
         FigureSpec(
             "6.12",
             "right_of_optimum",
-            "Start right of the optimum (20 m)",
+            "Right of the optimum: offset 20 m, open loop (fig. 6.10)",
             (
                 demod(right, "(a) demodulation"),
-                zhat_panel([("Ẑ", right)], "(b) integration"),
+                integral(right, "(b) integration"),
             ),
         ),
         FigureSpec(
             "6.13",
             "phase",
-            "Φ = 0° vs Φ = −31° (Kp = 5, T = 20 s)",
-            (zhat_panel([("Φ = 0°", phi0), ("Φ = −31° (phi = +31°)", phi31)], ""),),
+            "Φ = 0° to −31° (Kp = 5, T = 20 s; ctdkit phi = +Φ lag)",
+            (zhat_panel([(f"Φ = −{d}°", r) for d, r in phis.items()], ""),),
         ),
         FigureSpec("6.14", "omega_x3", "ω vs 3ω", (zhat_panel([("ω", ref), ("3ω", w3)], ""),)),
         FigureSpec(
@@ -549,23 +544,52 @@ def esc_blocks(ctx: Context) -> StepResult:
         FigureSpec(
             "6.23",
             "stability_limit",
-            "A1 = A2 = 2.75 (stability limit)",
-            (zhat_panel([("A1 = A2 = 2.75", limit)], ""),),
+            "A1 = A2 = 2.75, the thesis's stability limit, and beyond (K_ζ = 10)",
+            (zhat_panel([(f"A1 = A2 = {a:g}", r) for a, r in limits.items()], ""),),
         ),
     )
     return StepResult("ESC blocks and parameters (fig. 6.8–6.23)", "chapter6", figs, tuple(values))
 
 
+def _energy_run(ctx: Context, period: float, noise: float, chart: Any) -> dict[str, Any]:
+    """One mission of table 6.2 at Δt = 1 ms: energy, crossings, and the causes of a difference.
+
+    ``idle_J`` is the energy of the power at zero thrust (the curve's intercepts)
+    over the mission; ``linear_chart_J`` the energy with the T100 chart linearly
+    interpolated instead of ctdkit's curve (None without the chart); both are
+    means over the 10 ms record times the duration.
+    """
+    from ctdkit.esc import ESCConfig, power, replay
+
+    cfg = ESCConfig(omega=2 * math.pi / period, noise=noise)
+    r = replay("thesis-parabola", cfg, duration=2500.0, rng=ctx.seed, record_dt=0.01)
+    t, f = times(r), r.series["F"].values
+    side = np.sign(r.series["z"].values - r.series["z_true"].values)
+    last = t >= t[-1] - STEADY_WINDOW
+    idle = float(np.mean(power(np.sign(f) * 1e-9)) * 2500.0)
+    lin = None if chart is None else float(np.mean(np.interp(f, *chart)) * 2500.0)
+    return {
+        "energy_J": r.metrics.energy_J,
+        "crossings": r.metrics.crossings,
+        "steady_crossings": int(np.sum(side[last][1:] != side[last][:-1])),
+        "idle_J": idle,
+        "linear_chart_J": lin,
+    }
+
+
 def maf_energy(ctx: Context) -> StepResult:
     """Fig. 6.25–6.26 (moving-average filter), 6.28 (T100 power), table 6.2 / fig. 6.30, 6.31."""
-    from ctdkit.esc import ESCConfig, batch_replay, power
+    from ctdkit.esc import power
     from ctdkit.esc.energy import T100_MAX_THRUST, load_t100_table
 
     force = np.linspace(-T100_MAX_THRUST[1], T100_MAX_THRUST[0], 301)
-    t100 = [Line(force, power(force), "least-squares cubic (forward / reverse)")]
+    t100 = [Line(force, power(force), "ctdkit's curve (least-squares cubic, forward / reverse)")]
     table_path = None if ctx.data is None else ctx.data / "t100" / "t100_data.csv"
+    chart = None
     if table_path is not None and table_path.exists():
         _, thrust, watts = load_t100_table(table_path)
+        order = np.argsort(thrust)
+        chart = (thrust[order], watts[order])
         t100.append(Line(thrust, watts, "T100 chart (12 V)", "k.", 1.0))
 
     ref = ctx.replay("thesis-parabola", base_config(), duration=2500.0)
@@ -574,21 +598,32 @@ def maf_energy(ctx: Context) -> StepResult:
     err_maf = ref.series["z_hat_maf"].values - ref.series["z_true"].values
     last = t >= t[-1] - 200.0
     sse, sse_maf = float(np.mean(np.abs(err[last]))), float(np.mean(np.abs(err_maf[last])))
+    t_raw, t_maf = settle_time(t, err, 0.5), settle_time(t, err_maf, 0.5)
     periods = (90.0, 30.0, 10.0)
-    batch = batch_replay(
-        "thesis-parabola",
-        {"omega": [2 * math.pi / p for p in periods]},
-        ESCConfig(),
-        duration=2500.0,
-        progress=False,
-    )
-    energy = batch["energy_J"].values
-    cross = batch["crossings"].values
+    noisy = [_energy_run(ctx, p, THESIS_NOISE, chart) for p in periods]
+    clean = [_energy_run(ctx, p, 0.0, chart) for p in periods]
+    energy = np.array([m["energy_J"] for m in noisy])
+    cross = np.array([m["crossings"] for m in noisy])
+    steady = [m["steady_crossings"] for m in noisy]
     rows = [
-        {"T_s": p, "omega": 2 * math.pi / p, "energy_J": float(e), "crossings": int(c)}
-        for p, e, c in zip(periods, energy, cross, strict=True)
+        {
+            "T_s": p,
+            "omega": 2 * math.pi / p,
+            "noise_C": THESIS_NOISE,
+            **n,
+            "energy_J_no_noise": c["energy_J"],
+            "crossings_no_noise": c["crossings"],
+        }
+        for p, n, c in zip(periods, noisy, clean, strict=True)
     ]
-    slope = float(np.polyfit(np.log(cross), np.log(energy), 1)[0])
+    thesis_e = [PUBLISHED[f"table_6_2.energy_T{p:.0f}"][2] for p in periods]
+    thesis_c = [PUBLISHED[f"table_6_2.crossings_T{p:.0f}"][2] for p in periods]
+
+    def exponent(c: Any, e: Any) -> float:
+        return float(np.polyfit(np.log(np.asarray(c, float)), np.log(np.asarray(e, float)), 1)[0])
+
+    active = energy - np.array([m["idle_J"] for m in noisy])
+    final = final_scheme(ctx)
     values = [
         measured(
             "fig_6_26.error_zhat", "fig. 6.26", "mean |Ẑ − 15 m| over the last 200 s", sse, "m"
@@ -600,30 +635,57 @@ def maf_energy(ctx: Context) -> StepResult:
             sse_maf,
             "m",
         ),
-        claim(
-            "fig_6_26.maf_reduces_error",
-            "fig. 6.26",
-            "the moving-average filter reduces the steady-state error",
-            sse_maf < sse,
+        entry("fig_6_26.maf_reduces_error", sse_maf < sse, maf=sse_maf, raw=sse),
+        entry(
+            "sec_6_6.maf_same_speed",
+            t_raw is not None and t_maf is not None and abs(t_maf - t_raw) < ref.config.period,
+            raw=t_raw,
+            maf=t_maf,
         ),
     ]
-    for p, row in zip(periods, rows, strict=True):
-        values.append(published_value(f"table_6_2.energy_T{p:.0f}", row["energy_J"]))
-        values.append(published_value(f"table_6_2.crossings_T{p:.0f}", row["crossings"]))
+    for p, n, c in zip(periods, noisy, clean, strict=True):
+        tag = f"T{p:.0f}"
+        lin = "—" if n["linear_chart_J"] is None else f"{n['linear_chart_J']:.0f}"
+        values += [
+            entry(
+                f"table_6_2.energy_{tag}",
+                n["energy_J"],
+                sigma=THESIS_NOISE,
+                e0=c["energy_J"],
+                idle=n["idle_J"],
+                lin=lin,
+            ),
+            entry(f"table_6_2.crossings_{tag}", n["crossings"], c0=c["crossings"]),
+        ]
+    counts = ", ".join(f"{s} (T = {p:.0f} s)" for s, p in zip(steady, periods, strict=True))
     values += [
-        published_value("table_6_2.energy_ratio_10_30", float(energy[2] / energy[1])),
-        published_value("fig_6_30.loglog_exponent", slope),
-        claim(
-            "table_6_2.energy_rises_with_omega",
-            "table 6.2",
-            "energy and crossings rise with ω",
+        entry(
+            "table_6_2.fewer_crossings_lower_omega",
             bool(np.all(np.diff(energy) > 0) and np.all(np.diff(cross) > 0)),
         ),
-        published_value("fig_6_31.z_hat_maf", ref.metrics.z_hat_maf_final),
-        published_value("fig_6_31.gradient", ref.metrics.gradient_final),
+        entry("sec_6_7.crossing_ratio_30_90", ratio(cross[1], cross[0])),
+        entry("sec_6_7.crossing_ratio_10_30", ratio(cross[2], cross[1])),
+        entry("sec_6_7.steady_ratio_30_90", ratio(steady[1], steady[0]), counts=counts),
+        entry("sec_6_7.steady_ratio_10_30", ratio(steady[2], steady[1]), counts=counts),
+        entry(
+            "fig_6_30.approximately_quadratic",
+            exponent(cross, energy),
+            thesis_p=exponent(thesis_c, thesis_e),
+            p0=exponent([c["crossings"] for c in clean], [c["energy_J"] for c in clean]),
+            p_active=exponent(cross, active),
+        ),
+        measured(
+            "table_6_2.energy_ratio_10_30",
+            "table 6.2",
+            "E(T = 10 s) / E(T = 30 s)",
+            float(energy[2] / energy[1]),
+            why=f"the thesis's table gives {thesis_e[2] / thesis_e[1]:.3f} (not printed as such)",
+        ),
+        entry("fig_6_31.z_hat_maf", final.metrics.z_hat_maf_final, sigma=THESIS_NOISE),
+        entry("fig_6_31.gradient", final.metrics.gradient_final),
     ]
-    thesis_e = [PUBLISHED[f"table_6_2.energy_T{p:.0f}"][2] for p in periods]
-    thesis_c = [PUBLISHED[f"table_6_2.crossings_T{p:.0f}"][2] for p in periods]
+    clean_e = [c["energy_J"] for c in clean]
+    clean_c = [c["crossings"] for c in clean]
     figs = (
         FigureSpec(
             "6.25",
@@ -667,7 +729,8 @@ def maf_energy(ctx: Context) -> StepResult:
             (
                 Panel(
                     (
-                        Line(cross, energy, "ctdkit", "o-"),
+                        Line(cross, energy, f"ctdkit, σ = {THESIS_NOISE} °C", "o-"),
+                        Line(clean_c, clean_e, "ctdkit, no sensor noise", "^:"),
                         Line(thesis_c, thesis_e, "thesis table 6.2", "s--"),
                     ),
                     "crossings",
@@ -676,7 +739,12 @@ def maf_energy(ctx: Context) -> StepResult:
                 ),
             ),
         ),
-        FigureSpec("6.31", "replay", "ESC simulation, table 6.3 parameters", replay=ref),
+        FigureSpec(
+            "6.31",
+            "replay",
+            f"ESC simulation, table 6.3, sensor noise σ = {THESIS_NOISE} °C",
+            replay=final,
+        ),
     )
     return StepResult(
         "moving-average filter, energy, final scheme (fig. 6.25–6.31, table 6.2)",

@@ -7,12 +7,32 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.thesis.context import Context, base_config, times
+from ctdkit.thesis.context import (
+    Context,
+    base_config,
+    faster,
+    final_scheme,
+    gradient_time,
+    settle_time,
+    t_converge,
+    times,
+)
 from ctdkit.thesis.model import FigureSpec, Line, Panel, StepResult
-from ctdkit.thesis.published import claim, measured, published_value
+from ctdkit.thesis.published import entry, measured
 
-__all__ = ["CH7_CASTS", "real_casts", "static", "time_varying"]
+__all__ = [
+    "CH7_CASTS",
+    "FOLLOW_TOLERANCES",
+    "REAL_START_DEPTH",
+    "real_casts",
+    "static",
+    "time_varying",
+]
 
+#: Tolerances [m] whose follow times fig. 7.9's cause reports (0.5 m: the metric's).
+FOLLOW_TOLERANCES = (0.5, 0.75, 1.0)
+#: Depth where the real-cast missions start, as the thesis (§7.3) [m].
+REAL_START_DEPTH = 15.0
 #: Real casts replayed in chapter 7: (path, leg, z_bottom [m], label).
 CH7_CASTS = (
     ("ctd/SBE19plus.cnv", "up", 22.0, "SBE 19plus, up"),
@@ -28,7 +48,8 @@ def static(ctx: Context) -> StepResult:
 
     z = np.linspace(0.0, 30.0, 601)
     par, gau, asy = (datasets.analytic(n) for n in ("thesis-parabola", "gaussian", "asymmetric"))
-    r_par = ctx.replay("thesis-parabola", base_config(), duration=2500.0)
+    r_par = final_scheme(ctx)  # fig. 7.2 is fig. 6.31's run (§7.1.1: table 6.3 unchanged)
+    r_sym = ctx.replay("thesis-parabola", base_config(), duration=2500.0)
     r_gau = ctx.replay("gaussian", base_config(a2=1.5, k_zeta=15.0), duration=2500.0)
     r_asy = ctx.replay("asymmetric", base_config(), duration=2500.0)
 
@@ -36,30 +57,56 @@ def static(ctx: Context) -> StepResult:
         zm = float(p.z_max_gradient())
         return float(p.gradient(zm) - p.gradient(zm + 2.6))
 
+    def reach(r: Any) -> tuple[float | None, float | None]:
+        return gradient_time(r), t_converge(r)
+
+    tg_par, tz_par = reach(r_par)
+    tg_gau, tz_gau = reach(r_gau)
+    top = float(r_gau.config.z_top)
+    zz = np.linspace(top, top + 15.0, 15001)
+    rise = np.flatnonzero(gau.gradient(zz) - gau.gradient(top) >= 0.005)
     values = [
-        published_value("fig_7_2.z_hat_maf", r_par.metrics.z_hat_maf_final),
-        published_value("fig_7_2.gradient", r_par.metrics.gradient_final),
-        published_value("fig_7_5.parabola_variation", drop(par)),
-        published_value("fig_7_5.gaussian_variation", drop(gau)),
+        entry(
+            "fig_7_2.gradient_before_depth",
+            tg_par is not None and tz_par is not None and tg_par < tz_par,
+            tg=tg_par,
+            tz=tz_par,
+        ),
+        entry("sec_7_1_2.gaussian_5m", float(zz[rise[0]] - top) if rise.size else None),
+        entry(
+            "fig_7_4.same_time",
+            tg_gau is not None
+            and tz_gau is not None
+            and abs(tg_gau - tz_gau) < r_gau.config.period,
+            tg=tg_gau,
+            tz=tz_gau,
+        ),
+        entry("fig_7_5.parabola_variation", drop(par)),
+        entry("fig_7_5.gaussian_variation", drop(gau)),
     ]
-    for key, fig, r, p in (
-        ("fig_7_4", "fig. 7.4", r_gau, gau),
-        ("fig_7_7", "fig. 7.7", r_asy, asy),
-    ):
-        values += [
-            measured(f"{key}.z_hat_maf", fig, "Ẑ_MAF at 2500 s", r.metrics.z_hat_maf_final, "m"),
-            measured(
-                f"{key}.z_true", fig, "true max-gradient depth", float(p.z_max_gradient()), "m"
-            ),
-            measured(f"{key}.gradient", fig, "gradient tracked", r.metrics.gradient_final, "°C/m"),
-            claim(
+    for key, r, p in (("fig_7_4", r_gau, gau), ("fig_7_7", r_asy, asy)):
+        m, z0, g0 = r.metrics, float(p.z_max_gradient()), float(p.max_gradient())
+        values.append(
+            entry(
                 f"{key}.reached",
-                fig,
-                "the peak depth (±0.5 m) and value (±5 %) are reached",
-                abs(r.metrics.z_hat_maf_final - float(p.z_max_gradient())) < 0.5
-                and abs(r.metrics.gradient_final / float(p.max_gradient()) - 1) < 0.05,
-            ),
-        ]
+                abs(m.z_hat_maf_final - z0) < 0.5 and abs(m.gradient_final / g0 - 1) < 0.05,
+                z=m.z_hat_maf_final,
+                z0=z0,
+                g=m.gradient_final,
+                g0=g0,
+            )
+        )
+    t_asy, t_sym = t_converge(r_asy), t_converge(r_sym)
+    t, zm = times(r_asy), r_asy.series["z_hat_maf"].values
+    z0 = float(asy.z_max_gradient())
+    t2, t8, tb = (
+        float(t[np.argmax(zm >= d)]) if (zm >= d).any() else np.nan for d in (2.0, 8.0, z0 - 0.5)
+    )
+    fast, slow = 6.0 / (t8 - t2), (z0 - 0.5 - 8.0) / (tb - t8)
+    values += [
+        entry("sec_7_1_3.faster_than_symmetric", faster(t_asy, t_sym), tasym=t_asy, tsym=t_sym),
+        entry("sec_7_1_3.slows_beyond_8m", bool(slow < fast), fast=fast, slow=slow),
+    ]
 
     def shape(p: Any, label: str) -> Panel:
         return Panel(
@@ -70,7 +117,7 @@ def static(ctx: Context) -> StepResult:
     near = np.linspace(zm - 2.6, zm + 2.6, 105)
     figs = (
         FigureSpec("7.1", "parabola", "Parabolic gradient", (shape(par, "symmetric parabola"),)),
-        FigureSpec("7.2", "parabola_replay", "ESC on the parabola (table 6.3)", replay=r_par),
+        FigureSpec("7.2", "parabola_replay", "ESC on the parabola (fig. 6.31's run)", replay=r_par),
         FigureSpec("7.3", "gaussian", "Gaussian gradient", (shape(gau, "Gaussian"),)),
         FigureSpec(
             "7.4", "gaussian_replay", "ESC on the Gaussian (A2 = 1.5, K_ζ = 15)", replay=r_gau
@@ -107,9 +154,24 @@ def time_varying(ctx: Context) -> StepResult:
     err = r.series["z_hat_maf"].values - r.series["z_true"].values
     gerr = r.series["y"].values - r.series["max_gradient_true"].values
     after = t >= 500.0
+    steady = np.abs(err[t >= 1000.0])
+
+    def sign_changes(e: Any) -> int:
+        side = np.sign(e)
+        return int(np.sum(side[1:] != side[:-1]))
+
+    n_cross = sign_changes(err[after])
+    follow = {d: settle_time(t, err, d) or float("nan") for d in FOLLOW_TOLERANCES}
+    n_raw = sign_changes(r.series["z_hat"].values[after] - r.series["z_true"].values[after])
     z = np.linspace(0.0, 30.0, 601)
     values = [
-        published_value("fig_7_9.t_follow", r.metrics.t_converge_s),
+        entry(
+            "fig_7_9.t_follow",
+            settle_time(t, err, 0.5),
+            lag=f"|error| {np.percentile(steady, 5):.2f}–{np.percentile(steady, 95):.2f} m "
+            "(5–95 %) after 1000 s",
+            follow=", ".join(f"{follow[d]:.0f} s within {d:g} m" for d in follow),
+        ),
         measured(
             "fig_7_10.rms_depth_error_after_500",
             "fig. 7.10",
@@ -117,12 +179,12 @@ def time_varying(ctx: Context) -> StepResult:
             float(np.sqrt(np.mean(err[after] ** 2))),
             "m",
         ),
-        claim(
+        entry(
             "fig_7_10.error_near_zero",
-            "fig. 7.10",
-            "after 500 s the depth error stays close to 0 (|error| < 1 m)",
             bool(np.max(np.abs(err[after])) < 1.0),
+            err=float(np.max(np.abs(err[after]))),
         ),
+        entry("fig_7_10.crosses_solution", 1 <= n_cross <= 10, n=n_cross, raw=n_raw),
     ]
     figs = (
         FigureSpec(
@@ -163,8 +225,6 @@ def time_varying(ctx: Context) -> StepResult:
 
 def real_casts(ctx: Context) -> StepResult:
     """Fig. 7.11–7.12: recorded casts standing in for the MARES casts."""
-    from ctdkit.esc import make_field
-
     name = "real casts (fig. 7.11–7.12)"
     if ctx.data is None:
         return StepResult(
@@ -174,24 +234,22 @@ def real_casts(ctx: Context) -> StepResult:
             "available; pass --data ../shared/data to replay recorded casts",
         )
     figs, values = [], []
+    stand_in: dict[str, Any] = {}
     for k, (path, leg, z_bottom, label) in enumerate(CH7_CASTS):
         cast = ctx.cast(path)
         if cast is None:
             continue
         cfg = base_config(a1=0.1, a2=1.25, k_zeta=3.0, z_bottom=z_bottom)
-        truth = float(make_field(cast, cfg, leg=leg).z_true[0])
-        start = float(np.clip(truth + 1.0, cfg.z_top, z_bottom))
-        r = ctx.replay(cast, cfg, duration=2500.0, start_depth=start, leg=leg)
+        r = ctx.replay(cast, cfg, duration=2500.0, start_depth=REAL_START_DEPTH, leg=leg)
         m = r.metrics
+        near = ctx.replay(
+            cast, cfg, duration=2500.0, start_depth=min(m.z_true + 1.0, z_bottom), leg=leg
+        )
         key = f"fig_7_11.{Path(path).stem.lower()}_{leg}"
+        stand_in.setdefault(leg, (label, m))
         values += [
             measured(
-                f"{key}.z_hat_maf",
-                "fig. 7.11–7.12",
-                f"Ẑ_MAF, {label}",
-                m.z_hat_maf_final,
-                "m",
-                why="thesis (MARES, unavailable): 13 m up, 15 m down",
+                f"{key}.z_hat_maf", "fig. 7.11–7.12", f"Ẑ_MAF, {label}", m.z_hat_maf_final, "m"
             ),
             measured(
                 f"{key}.z_true",
@@ -206,21 +264,36 @@ def real_casts(ctx: Context) -> StepResult:
                 f"gradient tracked, {label}",
                 m.gradient_final,
                 "°C/m",
-                why="thesis (MARES): 0.8 °C/m",
             ),
-            claim(
-                f"{key}.found",
-                "fig. 7.11–7.12",
-                f"the ESC settles within 1 m of the cast's max-gradient depth ({label})",
+            entry(
+                "fig_7_11.found",
                 abs(m.z_hat_maf_final - m.z_true) < 1.0,
+                as_key=f"{key}.found",
+                label=label,
+                z=m.z_hat_maf_final,
+                z0=m.z_true,
+                g=m.gradient_final,
+                z_near=near.metrics.z_hat_maf_final,
             ),
         ]
         figs.append(
             FigureSpec(
                 "7.11" if leg == "up" else "7.12",
                 f"real_{k}_{leg}",
-                f"ESC on a real cast: {label} (A1 = 0.1, A2 = 1.25, K_ζ = 3)",
+                f"ESC on a real cast: {label} (A1 = 0.1, A2 = 1.25, K_ζ = 3, start 15 m)",
                 replay=r,
             )
         )
+    if {"up", "down"} <= set(stand_in):
+        (lab_up, up), (lab_down, down) = stand_in["up"], stand_in["down"]
+        both = f"{lab_up} {up.gradient_final:.3f}, {lab_down} {down.gradient_final:.3f} °C/m"
+        values += [
+            entry(
+                "sec_7_3.gradient",
+                0.5 * (up.gradient_final + down.gradient_final),
+                stand_in=f"mean of {both}",
+            ),
+            entry("sec_7_3.depth_up", up.z_hat_maf_final, stand_in=lab_up),
+            entry("sec_7_3.depth_down", down.z_hat_maf_final, stand_in=lab_down),
+        ]
     return StepResult(name, "chapter7", tuple(figs), tuple(values))

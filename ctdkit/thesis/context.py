@@ -11,15 +11,26 @@ import numpy as np
 from ctdkit.thesis.model import Line, Panel
 
 __all__ = [
+    "THESIS_NOISE",
     "Context",
     "base_config",
+    "gradient_time",
+    "period_mean",
+    "settle_time",
     "faster",
+    "final_scheme",
     "gradient_panel",
     "ratio",
     "t_converge",
     "times",
     "zhat_panel",
 ]
+
+
+#: Sensor noise σ of the final scheme (§6.8) [°C per sensor]: the thesis adds noise but
+#: does not print σ; 0.004 °C is of the order of a CTD thermistor's initial accuracy
+#: (SBE 19plus: 0.005 °C).  It is not fitted to any published number.
+THESIS_NOISE = 0.004
 
 
 class Context:
@@ -97,3 +108,42 @@ def gradient_panel(items: Sequence[tuple[str, Any]], title: str) -> Panel:
     """Gradient profiles (``GradientResult`` objects) against depth, depth down."""
     lines = tuple(Line(g.gradient, g.depth, label, "-", 0.8) for label, g in items)
     return Panel(lines, "−dT/dz [°C/m]", "depth [m]", title, invert_y=True)
+
+
+def settle_time(t: Any, error: Any, tolerance: float) -> float | None:
+    """First time after which ``abs(error) <= tolerance`` holds to the end [s]; None if never.
+
+    Examples
+    --------
+    >>> settle_time([0, 1, 2, 3], [2.0, 0.7, 0.3, 0.1], 0.5)
+    2.0
+    """
+    t, e = np.asarray(t, dtype=float), np.abs(np.asarray(error, dtype=float))
+    bad = np.flatnonzero(~(e <= tolerance))
+    if bad.size == 0:
+        return float(t[0])
+    return None if bad[-1] == t.size - 1 else float(t[bad[-1] + 1])
+
+
+def period_mean(r: Any, var: str = "y") -> np.ndarray:
+    """Trailing mean of a replay series over one perturbation period (NaN before one period)."""
+    t, x = times(r), r.series[var].values
+    n = max(1, int(round(r.config.period / float(t[1] - t[0]))))
+    out = np.full(x.size, np.nan)
+    out[n - 1 :] = np.convolve(x, np.ones(n) / n, mode="valid")
+    return out
+
+
+def gradient_time(r: Any, fraction: float = 0.95) -> float | None:
+    """First time after which the period-mean gradient stays ≥ ``fraction`` of the true peak [s]."""
+    pm = period_mean(r)
+    short = fraction * r.series["max_gradient_true"].values - pm
+    return settle_time(times(r), np.where(np.isnan(short), np.inf, np.maximum(short, 0.0)), 0.0)
+
+
+def final_scheme(ctx: Context) -> Any:
+    """The final scheme of §6.8 (fig. 6.31, fig. 7.2): table 6.3, sensor noise, Δt = 1 ms."""
+    from ctdkit.esc import ESCConfig
+
+    cfg = ESCConfig(noise=THESIS_NOISE)
+    return ctx.replay("thesis-parabola", cfg, duration=2500.0, rng=ctx.seed)

@@ -75,28 +75,38 @@ class FigureSpec:
 
 @dataclass(frozen=True)
 class Value:
-    """One number we reproduce, beside the thesis's.
+    """One number or claim of the thesis beside ours, with its computed verdict.
 
     Attributes
     ----------
     key : str
         Stable identifier (``fig_5_7.best_spacing``).
     figure, quantity, unit : str
-        Where in the thesis, what, and its unit.
+        Where in the thesis, what we compute, and its unit.
     ours : float, bool or None
-        Our value (None when it could not be computed, e.g. no convergence).
+        Our value (None when it could not be computed, e.g. no convergence);
+        for a claim, whether it holds in our run.
     thesis : float or None
-        The published value (:data:`PUBLISHED`), None for a qualitative claim.
+        The published value (:data:`ctdkit.thesis.PUBLISHED`), None for a claim.
     relation : str
-        ``'≈'``, ``'<'``, ``'>'``, ``'='`` (how ours must compare with ``thesis``),
-        or ``'claim'`` (``ours`` is a bool: does the thesis's statement hold here).
+        ``'≈'`` (within ``tolerance``), ``'<'``, ``'>'``, ``'='`` (how ours must
+        compare with ``thesis``), ``'claim'`` (``ours`` is a bool) or
+        ``'value'`` (a number of ours without a thesis counterpart).
     claim : str
-        The thesis's statement (for qualitative checks).
+        The claim as tested (for ``'claim'``).
     why : str
-        Why ours differ, where they do.
+        The cause of a difference, with the measured numbers.
     tolerance : float, optional
-        Relative tolerance of ``'≈'`` (absolute for a thesis value of 0);
-        default :data:`DEFAULT_TOLERANCE`.
+        Absolute tolerance of ``'≈'`` in ``unit``; when None,
+        :data:`DEFAULT_TOLERANCE` relative (absolute around 0).
+    quote, conditions, tolerance_why : str
+        The thesis's words, the conditions of the number (the thesis's and
+        ours) and where the tolerance comes from.
+    kind : str
+        ``'check'``; ``'input'`` (a value ctdkit uses as an input);
+        ``'by construction'`` (holds whatever the loop does); ``'not
+        reproducible'`` (the thesis's data are unavailable; ``ours`` is a
+        stand-in).
     """
 
     key: str
@@ -109,6 +119,10 @@ class Value:
     claim: str = ""
     why: str = ""
     tolerance: float | None = None
+    quote: str = ""
+    conditions: str = ""
+    tolerance_why: str = ""
+    kind: str = "check"
 
     @property
     def difference(self) -> float | None:
@@ -129,13 +143,30 @@ class Value:
             return o < t
         if self.relation == ">":
             return o > t
-        tol = DEFAULT_TOLERANCE if self.tolerance is None else self.tolerance
-        if self.relation == "=":
-            tol = 1e-9
-        return abs(o - t) <= (tol if t == 0 else tol * abs(t))
+        if self.tolerance is not None:
+            tol = float(self.tolerance)
+        else:
+            tol = 1e-9 if self.relation == "=" else DEFAULT_TOLERANCE
+            tol = tol if t == 0 else tol * abs(t)
+        return abs(o - t) <= tol
+
+    @property
+    def verdict(self) -> str | None:
+        """``'matched'``, ``'missed'``, ``'not reproducible'``, ``'not a check'`` or None.
+
+        None for a number without a thesis counterpart.  ``'not a check'``
+        for inputs and values that hold by construction.
+        """
+        if self.kind == "not reproducible":
+            return "not reproducible"
+        if self.kind in ("input", "by construction"):
+            return "not a check"
+        if self.relation == "value":
+            return None
+        return "matched" if self.agrees else "missed"
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready record (``ours`` and ``thesis`` side by side)."""
+        """JSON-ready record (``ours`` and ``thesis`` side by side, and the verdict)."""
         ours = bool(self.ours) if isinstance(self.ours, (bool, np.bool_)) else self.ours
         if is_number(ours):
             ours = float(ours)
@@ -147,9 +178,15 @@ class Value:
             "thesis": self.thesis,
             "unit": self.unit,
             "relation": self.relation,
+            "tolerance": self.tolerance,
             "difference": self.difference,
             "agrees": self.agrees,
+            "verdict": self.verdict,
+            "kind": self.kind,
             "claim": self.claim,
+            "quote": self.quote,
+            "conditions": self.conditions,
+            "tolerance_why": self.tolerance_why,
             "why": self.why,
         }
 

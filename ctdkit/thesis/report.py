@@ -7,9 +7,9 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.thesis.model import ReproduceResult, is_number
+from ctdkit.thesis.model import ReproduceResult, Value, is_number
 
-__all__ = ["jsonable", "report_markdown"]
+__all__ = ["VERDICTS", "jsonable", "report_markdown", "verdict_counts"]
 
 
 def jsonable(v: Any) -> Any:
@@ -33,7 +33,7 @@ def _fmt(x: Any) -> str:
     if x is None:
         return "—"
     if isinstance(x, (bool, np.bool_)):
-        return "yes" if x else "**no**"
+        return "yes" if x else "no"
     if is_number(x):
         x = float(x)
         if x == 0 or 1e-3 <= abs(x) < 1e5:
@@ -47,51 +47,94 @@ def _row(*cells: Any) -> str:
     return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
 
 
+#: Verdicts in the order of the summary table.
+VERDICTS = ("matched", "missed", "not reproducible", "not a check")
+_VERDICT_MEANS = {
+    "matched": "ours agrees within the tolerance, or the claim holds",
+    "missed": "ours is outside the tolerance, or the claim fails (cause beside each)",
+    "not reproducible": "the thesis's data are unavailable (MARES casts, unprinted readings)",
+    "not a check": "an input ctdkit uses, or true by construction of ctdkit's code",
+}
+
+
+def verdict_counts(result: ReproduceResult) -> dict[str, int]:
+    """Number of thesis entries of each verdict (:data:`VERDICTS`)."""
+    verdicts = [v.verdict for v in result.values]
+    return {k: verdicts.count(k) for k in VERDICTS}
+
+
+def _ours_cell(v: Value) -> str:
+    unit = f" {v.unit}" if v.unit and is_number(v.ours) else ""
+    return f"{_fmt(v.ours)}{unit}"
+
+
+def _thesis_cell(v: Value) -> str:
+    if v.thesis is None:
+        return "claim"
+    unit = f" {v.unit}" if v.unit else ""
+    if v.relation in ("<", ">"):
+        return f"{v.relation} {_fmt(v.thesis)}{unit}"
+    tol = "" if v.tolerance is None else f" ± {_fmt(v.tolerance)}"
+    return f"{_fmt(v.thesis)}{tol}{unit}"
+
+
 def report_markdown(result: ReproduceResult) -> str:
-    """The ``REPORT.md`` text: run facts, ours vs thesis, claims, figures, skipped parts."""
+    """The ``REPORT.md`` text: a one-screen summary, then every entry, numbers, steps.
+
+    The summary counts the thesis's numbers and claims by computed verdict and
+    lists each miss with its measured cause and each entry that cannot be
+    reproduced with the reason.
+    """
     vals = result.values
-    pub = [v for v in vals if v.thesis is not None]
-    claims = [v for v in vals if v.relation == "claim"]
-    plain = [v for v in vals if v.relation == "value"]
+    entries = [v for v in vals if v.verdict is not None]
+    counts = verdict_counts(result)
     lines = [
-        "# ctdkit reproduce: the thesis's figures and tables",
+        "# ctdkit reproduce: the thesis's numbers and claims, checked",
         "",
-        f"* run time: **{result.seconds:.1f} s**; {len(result.figures)} figures, "
-        f"{sum(len(s.tables) for s in result.steps)} tables, {len(pub)} published numbers, "
-        f"{len(claims)} qualitative claims",
-        f"* real casts: {result.data or 'none (no --data)'}. The thesis's MARES AUV casts "
-        '("MARES SET", fig. 4.2–4.8, 7.11–7.12) are not available; recorded Sea-Bird and '
-        "Seaglider casts from `--data` stand in for them.",
-        "* ESC replays at Δt = 10 ms (the kernel is exact for a held reference), table 6.2 at "
-        "the thesis's 1 ms.",
+        f"Run time {result.seconds:.1f} s; {len(result.figures)} figures; real casts: "
+        f"{result.data or 'none (no --data)'}. {len(entries)} entries of thesis chapters 4–7 "
+        "(`ctdkit/thesis/published.toml`), each verdict computed from ours and the tolerance.",
         "",
-        "## Ours vs thesis (published numbers)",
+        _row("verdict", "entries", "meaning"),
+        _row(*["---"] * 3),
+    ]
+    lines += [_row(f"**{k}**", counts[k], _VERDICT_MEANS[k]) for k in VERDICTS]
+    missed = [v for v in entries if v.verdict == "missed"]
+    lines += ["", "**Missed** (ours · thesis · measured cause):", ""]
+    lines += [_row("where", "quantity", "ours", "thesis", "cause"), _row(*["---"] * 5)]
+    lines += [
+        _row(v.figure, v.quantity, _ours_cell(v), _thesis_cell(v), v.why or "—") for v in missed
+    ]
+    other = [v for v in entries if v.verdict in ("not reproducible", "not a check")]
+    lines += ["", "**Not reproducible / not a check**:", ""]
+    lines += [_row("where", "quantity", "verdict", "why"), _row(*["---"] * 4)]
+    lines += [_row(v.figure, v.quantity, v.verdict, v.conditions) for v in other]
+    lines += [
         "",
-        _row("where", "quantity", "ours", "thesis", "difference", "agrees", "why they differ"),
+        "## Every entry",
+        "",
+        "Tolerances come from the digits the thesis prints or the reading of its charts "
+        "(`tolerance_why` in results.json); conditions say where ours differ from the thesis's.",
+        "",
+        _row("where", "quantity", "ours", "thesis", "verdict", "conditions", "note"),
         _row(*["---"] * 7),
     ]
-    for v in pub:
-        rel = "" if v.relation in ("≈", "=") else f"{v.relation} "
-        unit = f" {v.unit}" if v.unit else ""
-        lines.append(
-            _row(
-                v.figure,
-                v.quantity,
-                f"{_fmt(v.ours)}{unit}",
-                f"{rel}{_fmt(v.thesis)}{unit}",
-                _fmt(v.difference),
-                _fmt(v.agrees),
-                v.why,
-            )
+    lines += [
+        _row(
+            v.figure,
+            v.quantity,
+            _ours_cell(v),
+            _thesis_cell(v),
+            v.verdict,
+            v.conditions,
+            v.why,
         )
-    lines += ["", "## The thesis's qualitative claims", ""]
-    lines += [_row("where", "claim", "holds", "note"), _row(*["---"] * 4)]
-    lines += [_row(v.figure, v.claim, _fmt(v.ours), v.why) for v in claims]
+        for v in entries
+    ]
+    plain = [v for v in vals if v.verdict is None]
     lines += ["", "## Other numbers (no published value)", ""]
     lines += [_row("where", "quantity", "ours", "note"), _row(*["---"] * 4)]
-    for v in plain:
-        unit = f" {v.unit}" if v.unit else ""
-        lines.append(_row(v.figure, v.quantity, f"{_fmt(v.ours)}{unit}", v.why))
+    lines += [_row(v.figure, v.quantity, _ours_cell(v), v.why) for v in plain]
     lines += ["", "## Steps", "", _row("step", "seconds", "figures", "note"), _row(*["---"] * 4)]
     for s in result.steps:
         figs = ", ".join(f"`{f.filename}`" for f in s.figures) or "—"
