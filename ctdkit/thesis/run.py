@@ -36,7 +36,7 @@ def steps(only: str | None = None) -> list[str]:
     Examples
     --------
     >>> steps("chapter5")
-    ['sensors']
+    ['_chapter5']
     """
     if only is not None and only not in CHAPTERS:
         raise ValueError(f"only must be one of {list(CHAPTERS)}; found {only!r}")
