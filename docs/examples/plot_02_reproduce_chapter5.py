@@ -2,27 +2,29 @@
 Reproduce chapter 5: how many sensors, how far apart
 ====================================================
 
-:func:`ctdkit.reproduce.reproduce` regenerates the thesis's figures and tables;
+:func:`ctdkit.thesis.reproduce` regenerates the thesis's figures and tables;
 here only chapter 5 (table 5.1, fig. 5.3–5.8) with the thesis's 100 noisy
 realisations (about a second; ``ctdkit reproduce --only chapter5`` does the same
 and writes the PNG files, ``results.json`` and ``REPORT.md``).  Every number
-comes with the published value beside it.
+comes with the published value, its tolerance and the computed verdict beside it.
 """
 
 import matplotlib.pyplot as plt
 
 from ctdkit.plot import plot_figure
-from ctdkit.reproduce import reproduce
+from ctdkit.thesis import reproduce
 
 result = reproduce(only="chapter5", progress=False)
 
-print(f"{'where':10s} {'quantity':48s} {'ours':>8s} {'thesis':>8s}  agrees")
+print(f"{'where':10s} {'quantity':48s} {'ours':>8s} {'thesis':>8s} {'±':>6s}  verdict")
 for v in result.values:
     if v.thesis is not None:
-        print(f"{v.figure:10s} {v.quantity:48s} {v.ours:8.3f} {v.thesis:8.3f}  {v.agrees}")
+        tol = "" if v.tolerance is None else f"{v.tolerance:6.3g}"
+        row = f"{v.figure:10s} {v.quantity[:48]:48s} {v.ours:8.3f} {v.thesis:8.3f} {tol:>6s}"
+        print(f"{row}  {v.verdict}")
 
 # %%
-# The figures are plain data (:class:`~ctdkit.reproduce.FigureSpec`);
+# The figures are plain data (:class:`~ctdkit.thesis.FigureSpec`);
 # :func:`ctdkit.plot.plot_figure` draws them.  Fig. 5.4: the error ratio to
 # two sensors — six sensors gain less than 20 %.
 specs = {f.number: f for f in result.figures}
