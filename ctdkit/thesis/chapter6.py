@@ -272,8 +272,9 @@ def esc_blocks(ctx: Context) -> StepResult:
     def overshoot(r: Any) -> float:
         return float(r.series["z_hat"].values.max() - r.metrics.z_true)
 
-    def travel(r: Any) -> float:
-        t, z = times(r), r.series["z"].values
+    def swing(r: Any, var: str = "z") -> float:
+        # peak-to-peak of a series over the last 200 s
+        t, z = times(r), r.series[var].values
         last = z[t >= t[-1] - 200.0]
         return float(last.max() - last.min())
 
@@ -381,7 +382,7 @@ def esc_blocks(ctx: Context) -> StepResult:
         ),
         entry("fig_6_20.a2_2_faster", faster(tc["a2_2"], tc["ref"])),
         entry("fig_6_20.speedup_a2_x2", ratio(tc["ref"], tc["a2_2"])),
-        entry("sec_6_4_2.travel_a2_2", travel(scheme2), travel1=travel(ref)),
+        entry("sec_6_4_2.travel_a2_2", swing(scheme2), travel1=swing(ref)),
         entry(
             "fig_6_21.same_time",
             ratio(tc["scheme2"], tc["ref"]),
@@ -401,6 +402,7 @@ def esc_blocks(ctx: Context) -> StepResult:
             times=", ".join(
                 f"{a:g}: " + ("never" if t is None else f"{t:.1f} s") for a, t in t_lim.items()
             ),
+            ripple=", ".join(f"{a:g}: {swing(r, 'z_hat'):.1f} m" for a, r in limits.items()),
         ),
     ]
     sine = base.a1 * np.sin(om * times(left))
@@ -544,8 +546,12 @@ def esc_blocks(ctx: Context) -> StepResult:
         FigureSpec(
             "6.23",
             "stability_limit",
-            "A1 = A2 = 2.75, the thesis's stability limit, and beyond (K_ζ = 10)",
-            (zhat_panel([(f"A1 = A2 = {a:g}", r) for a, r in limits.items()], ""),),
+            "A1 = A2 = 2.75 (thesis: stability limit) and larger",
+            (
+                zhat_panel(
+                    [(f"A1 = A2 = {a:g}", r) for a, r in limits.items()], "K_ζ = 10", "z_hat_maf"
+                ),
+            ),
         ),
     )
     return StepResult("ESC blocks and parameters (fig. 6.8–6.23)", "chapter6", figs, tuple(values))
