@@ -49,7 +49,8 @@ def sensors(ctx: Context) -> StepResult:
         ("fig_5_7", logistic, "profile 1 (logistic, span 6 m)", 1.75),
         ("fig_5_8", tanh, "profile 2 (tanh, span 3.5 m)", 1.0),
     ):
-        r = spacing_error(prof, thesis_spacings(prof.span), ctx.realisations, rng=ctx.seed)
+        span = float(prof.span)  # type: ignore[attr-defined]  # the sigmoid profiles have one
+        r = spacing_error(prof, thesis_spacings(span), ctx.realisations, rng=ctx.seed)
         left, right = r.margins(0.5 * float(r.errors[0]))
         i_best = int(np.argmin(r.errors))
         i_thesis = int(np.argmin(np.abs(r.spacings - thesis_best)))

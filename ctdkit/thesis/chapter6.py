@@ -317,8 +317,8 @@ def esc_blocks(ctx: Context) -> StepResult:
     t_phi = {deg: t_converge(r) for deg, r in phis.items()}
     t_lim = {a: t_converge(r) for a, r in limits.items()}
     dl, dr = demodulation(left), demodulation(right)
-    phi_ok = all(t is not None for t in t_phi.values())
-    phi_spread = phi_ok and max(t_phi.values()) <= 1.5 * min(t_phi.values())  # type: ignore[type-var]
+    t_phi_ok = [t for t in t_phi.values() if t is not None]
+    phi_spread = len(t_phi_ok) == len(t_phi) and max(t_phi_ok) <= 1.5 * min(t_phi_ok)
     diff_half = float(np.max(np.abs(half.series["z_hat"].values - ref.series["z_hat"].values)))
     values = [
         measured("fig_6_9.t_converge", "fig. 6.9", "convergence time, table 6.3", tc["ref"], "s"),
@@ -340,12 +340,16 @@ def esc_blocks(ctx: Context) -> StepResult:
         entry(
             "fig_6_11.left_positive",
             abs(dl["phase"]) < 90 and dl["mean"] > 0 and dl["integral"] > 0,
-            **dl,
+            phase=dl["phase"],
+            mean=dl["mean"],
+            integral=dl["integral"],
         ),
         entry(
             "fig_6_12.right_negative",
             abs(dr["phase"]) > 90 and dr["mean"] < 0 and dr["integral"] < 0,
-            **dr,
+            phase=dr["phase"],
+            mean=dr["mean"],
+            integral=dr["integral"],
         ),
         entry("fig_6_13.phi31_faster", faster(t_phi[31], t_phi[0]), t0=t_phi[0], t31=t_phi[31]),
         entry(

@@ -65,7 +65,9 @@ class Context:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ctdkit.CtdkitWarning)
             ds = ctdkit.read(path)
-        return ds if leg is None else ctdkit.select_leg(ds, leg)
+        if leg not in (None, "up", "down"):
+            raise ValueError(f"leg must be 'up', 'down' or None; found {leg!r}")
+        return ds if leg is None else ctdkit.select_leg(ds, "up" if leg == "up" else "down")
 
 
 def base_config(**changes: Any) -> Any:
