@@ -139,7 +139,7 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
         ),
     },
     "Submodules": {
-        "ctdkit": ("datasets", "gradient", "qc", "sensors"),
+        "ctdkit": ("datasets", "gradient", "qc", "sensors", "thesis"),
     },
 }
 
