@@ -1,0 +1,152 @@
+"""Lake descriptors of a profile Dataset (a cast, a ``cast`` stack or a thermistor chain)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from ctdkit.lake import kernels
+from ctdkit.lake.bathymetry import Bathymetry
+from ctdkit.profile import add_history, vertical_dim
+
+__all__ = ["DESCRIPTORS", "lake_descriptors"]
+
+#: Output variables of :func:`lake_descriptors` with their units and meaning.
+DESCRIPTORS = {
+    "thermocline_depth": ("m", "Density-based thermocline depth (rLakeAnalyzer thermo.depth)"),
+    "metalimnion_top": ("m", "Top of the metalimnion (rLakeAnalyzer meta.depths)"),
+    "metalimnion_bottom": ("m", "Bottom of the metalimnion (rLakeAnalyzer meta.depths)"),
+    "schmidt_stability": ("J m-2", "Schmidt stability (rLakeAnalyzer schmidt.stability)"),
+    "center_buoyancy": ("m", "Centre of buoyancy (rLakeAnalyzer center.buoyancy)"),
+    "max_buoyancy_frequency": ("s-2", "Largest squared buoyancy frequency N2 of the profile"),
+}
+
+
+def profile_arrays(ds: xr.Dataset, variable: str = "temperature") -> tuple[np.ndarray, np.ndarray]:
+    """``(depth, values)`` of a profile Dataset with the vertical axis last.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A ctdkit profile (dimension ``depth`` with its coordinate, or ``sample``
+        with a ``depth`` variable).
+    variable : str, default "temperature"
+        The variable to return.
+
+    Returns
+    -------
+    depth, values : numpy.ndarray
+        ``depth`` 1-D for binned data (shared), else the shape of ``values``.
+
+    Raises
+    ------
+    KeyError
+        If ``variable`` or ``depth`` is missing.
+
+    Examples
+    --------
+    >>> import ctdkit
+    >>> ds = ctdkit.make_profile(depth=[0.0, 1.0], temperature=[10.0, 9.0])
+    >>> z, t = profile_arrays(ds)
+    >>> z.tolist(), t.tolist()
+    ([0.0, 1.0], [10.0, 9.0])
+    """
+    if variable not in ds:
+        raise KeyError(f"variable {variable!r} not in the Dataset; found {sorted(ds.data_vars)}")
+    vdim = vertical_dim(ds)
+    da = ds[variable].transpose(..., vdim)
+    if "depth" not in ds.variables:
+        raise KeyError("the Dataset has no depth (a coordinate or variable) [m]")
+    depth = ds["depth"]
+    if depth.dims == (vdim,):
+        return np.asarray(depth.values, float), np.asarray(da.values, float)
+    z = depth.broadcast_like(da).transpose(*da.dims)
+    return np.asarray(z.values, float), np.asarray(da.values, float)
+
+
+def lake_descriptors(
+    ds: xr.Dataset,
+    *,
+    bathymetry: Bathymetry | None = None,
+    variable: str = "temperature",
+    seasonal: bool = True,
+    mixed_cutoff: float = 1.0,
+    slope: float = 0.1,
+) -> xr.Dataset:
+    """The rLakeAnalyzer descriptors of each profile of ``ds`` (Read et al. 2011).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A cast, a ``cast`` stack or a thermistor chain (:func:`ctdkit.read_wtr`).
+    bathymetry : Bathymetry, optional
+        Hypsography (:func:`ctdkit.lake.read_bth`); without it there is no
+        ``schmidt_stability``.
+    variable : str, default "temperature"
+        Water temperature variable [°C].
+    seasonal : bool, default True
+        Seasonal thermocline (rLakeAnalyzer's default) or the strongest gradient.
+    mixed_cutoff : float, default 1.0
+        Temperature range under which a profile is mixed (NaN descriptors) [°C].
+    slope : float, default 0.1
+        Metalimnion density-gradient threshold [kg m-3 m-1].
+
+    Returns
+    -------
+    xarray.Dataset
+        One value per profile of each of :data:`DESCRIPTORS` (CF units in the
+        attributes), with ``time`` when ``ds`` has it, and a ``history`` line.
+
+    Notes
+    -----
+    Every descriptor is the rLakeAnalyzer function of the same name
+    (:mod:`ctdkit.lake.kernels`), applied to the valid levels of each profile.
+
+    Examples
+    --------
+    >>> import ctdkit
+    >>> ds = ctdkit.make_profile(depth=[0.0, 2, 4, 6, 8], temperature=[22.0, 21.8, 15, 9, 8.8])
+    >>> out = lake_descriptors(ds)
+    >>> round(float(out["thermocline_depth"]), 2), round(float(out["metalimnion_bottom"]), 2)
+    (3.35, 6.44)
+    """
+    z, t = profile_arrays(ds, variable)
+    th = kernels.thermocline_depth(z, t, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
+    md = kernels.metalimnion_depths(z, t, slope=slope, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
+    values: dict[str, Any] = {
+        "thermocline_depth": th,
+        "metalimnion_top": md.top,
+        "metalimnion_bottom": md.bottom,
+        "center_buoyancy": kernels.center_buoyancy(z, t),
+        "max_buoyancy_frequency": kernels.max_buoyancy_frequency(z, t),
+    }
+    if bathymetry is not None:
+        values["schmidt_stability"] = kernels.schmidt_stability(
+            z, t, bathymetry.depth, bathymetry.area
+        )
+    vdim = vertical_dim(ds)
+    dims = tuple(d for d in ds[variable].transpose(..., vdim).dims if d != vdim)
+    out = xr.Dataset()
+    for name in DESCRIPTORS:
+        if name in values:
+            units, long_name = DESCRIPTORS[name]
+            out[name] = xr.DataArray(
+                np.asarray(values[name], float),
+                dims=dims,
+                attrs={"units": units, "long_name": long_name},
+            )
+    out["thermocline_depth"].attrs["seasonal"] = int(seasonal)
+    out["thermocline_depth"].attrs["mixed_cutoff_degC"] = mixed_cutoff
+    out["metalimnion_top"].attrs["slope_kg_m-4"] = slope
+    if "time" in ds.variables and set(ds["time"].dims) <= set(dims):
+        out = out.assign_coords(time=ds["time"])
+    out.attrs = {k: v for k, v in ds.attrs.items() if k != "history"}
+    out.attrs["history"] = ds.attrs.get("history", "")
+    return add_history(
+        out,
+        f"lake_descriptors: rLakeAnalyzer parity (seasonal={seasonal}, "
+        f"mixed_cutoff={mixed_cutoff} degC, slope={slope} kg m-4"
+        + (", with bathymetry)" if bathymetry is not None else ")"),
+    )
