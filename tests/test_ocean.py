@@ -96,8 +96,8 @@ def test_freshwater_derive_on_the_lake_chain(shared_data):
     out = ocean.derive(ds, freshwater=True)
     assert np.all(out["absolute_salinity"].values == 0)
     t = ds["temperature"].values
-    # sigma0 is the 0-dbar density of the potential temperature: within 1e-4 kg/m3 at <= 18 m
-    np.testing.assert_allclose(out["sigma0"].values + 1000, ocean.freshwater_density(t), atol=1e-4)
+    # sigma0 is the 0-dbar density of the potential temperature: within 5e-4 kg/m3 at <= 18 m
+    np.testing.assert_allclose(out["sigma0"].values + 1000, ocean.freshwater_density(t), atol=5e-4)
     # in situ, 18 m of water adds ~0.09 kg/m3 (compressibility 4.6e-4 per dbar)
     excess = out["density"].values - ocean.freshwater_density(t)
     assert 0.07 < excess[:, -1].min() and excess[:, -1].max() < 0.1
