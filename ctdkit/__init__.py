@@ -6,7 +6,7 @@ The public API is re-exported here; :mod:`ctdkit.plot` is imported explicitly.
 from __future__ import annotations
 
 from ctdkit import accessor as _accessor  # noqa: F401  (registers ds.ctd)
-from ctdkit import datasets, gradient, qc
+from ctdkit import datasets, gradient, lake, ocean, qc
 from ctdkit.binning import bin_average_array
 from ctdkit.exceptions import (
     CtdkitError,
@@ -23,6 +23,7 @@ from ctdkit.gradient import (
 )
 from ctdkit.io import read, read_cnv, read_csv, read_edf, read_netcdf, read_wtr, write_netcdf
 from ctdkit.legs import find_legs
+from ctdkit.ocean import derive
 from ctdkit.processing import (
     clean,
     despike,
@@ -94,6 +95,7 @@ __all__ = [
     "CtdkitWarning",
     "datasets",
     "depth_to_pressure",
+    "derive",
     "despike",
     "despike_array",
     "ESCConfig",
@@ -107,6 +109,7 @@ __all__ = [
     "FLAG_BITS",
     "GaussianNoise",
     "gradient",
+    "lake",
     "GradientNoise",
     "GradientResult",
     "GradientThresholdTracker",
@@ -117,6 +120,7 @@ __all__ = [
     "mixed_layer_depth",
     "moving_average_gradient",
     "NewtonESC",
+    "ocean",
     "OffsetNoise",
     "PeakGradientTracker",
     "pressure_to_depth",

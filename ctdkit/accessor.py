@@ -51,3 +51,90 @@ class CtdAccessor:
     def gradient(self, method: processing.GradientMethod = "diff", **kwargs: Any) -> xr.Dataset:
         """Vertical gradient −dT/dz; see :func:`ctdkit.vertical_gradient`."""
         return processing.vertical_gradient(self._ds, method, **kwargs)
+
+    # -- issue #17: TEOS-10, lake descriptors, MLD variants, and the rest of the library --
+
+    def derive(self, **kwargs: Any) -> xr.Dataset:
+        """TEOS-10 variables (S_A, Θ, σ0, ρ, N²); see :func:`ctdkit.ocean.derive`."""
+        from ctdkit.ocean import derive
+
+        return derive(self._ds, **kwargs)
+
+    def mixed_layer_depth(self, criterion: str = "temperature", **kwargs: Any) -> xr.DataArray:
+        """Threshold MLD (temperature or density); see :func:`ctdkit.ocean.mixed_layer`."""
+        from ctdkit.ocean import mixed_layer
+
+        return mixed_layer(self._ds, criterion=criterion, **kwargs)  # type: ignore[arg-type]
+
+    def thermocline_depth(
+        self, method: str = "gradient", variable: str = "temperature", **kwargs: Any
+    ) -> xr.DataArray:
+        """Thermocline depth per cast [m].
+
+        ``method="gradient"``: the temperature gradient (:func:`ctdkit.thermocline_depth`);
+        ``method="density"``: rLakeAnalyzer's density thermocline
+        (:func:`ctdkit.lake.thermocline_depth`, keywords ``seasonal``, ``mixed_cutoff``).
+        """
+        from ctdkit._validation import check_choice
+        from ctdkit.lake import profile_arrays
+        from ctdkit.lake import thermocline_depth as density_thermocline
+        from ctdkit.profile import vertical_dim
+        from ctdkit.thermocline import thermocline_depth as gradient_thermocline
+
+        check_choice(method, "method", ("gradient", "density"))
+        z, t = profile_arrays(self._ds, variable)
+        if method == "density":
+            value = density_thermocline(z, t, **kwargs)
+        else:
+            value = gradient_thermocline(z, t, **kwargs)[0]
+        vdim = vertical_dim(self._ds)
+        dims = [d for d in self._ds[variable].transpose(..., vdim).dims if d != vdim]
+        return xr.DataArray(
+            value,
+            dims=dims,
+            name="thermocline_depth",
+            attrs={"units": "m", "method": method},
+        )
+
+    def lake_descriptors(self, **kwargs: Any) -> xr.Dataset:
+        """The rLakeAnalyzer descriptors per profile; see :func:`ctdkit.lake.lake_descriptors`."""
+        from ctdkit.lake import lake_descriptors
+
+        return lake_descriptors(self._ds, **kwargs)
+
+    def metalimnion_depths(self, **kwargs: Any) -> xr.Dataset:
+        """Metalimnion ``metalimnion_top`` / ``metalimnion_bottom`` [m] per profile."""
+        out = self.lake_descriptors(**kwargs)
+        return out[["metalimnion_top", "metalimnion_bottom"]]
+
+    def schmidt_stability(self, bathymetry: Any, **kwargs: Any) -> xr.DataArray:
+        """Schmidt stability [J m-2] with a :class:`ctdkit.lake.Bathymetry`."""
+        return self.lake_descriptors(bathymetry=bathymetry, **kwargs)["schmidt_stability"]
+
+    def center_buoyancy(self, **kwargs: Any) -> xr.DataArray:
+        """Centre of buoyancy [m] per profile (rLakeAnalyzer ``center.buoyancy``)."""
+        return self.lake_descriptors(**kwargs)["center_buoyancy"]
+
+    def bin_average(self, spacing: float = 1.0, **kwargs: Any) -> xr.Dataset:
+        """Bin-average onto depth bins; see :func:`ctdkit.bin_average`."""
+        from ctdkit.profile import bin_average
+
+        return bin_average(self._ds, spacing, **kwargs)
+
+    def select_leg(self, leg: Any = "down", **kwargs: Any) -> xr.Dataset:
+        """One leg of a raw cast; see :func:`ctdkit.select_leg`."""
+        from ctdkit.profile import select_leg
+
+        return select_leg(self._ds, leg, **kwargs)
+
+    def fit_thermocline(self, **kwargs: Any) -> Any:
+        """Fit a thermocline model; see :func:`ctdkit.fit_thermocline`."""
+        from ctdkit.fit import fit_thermocline
+
+        return fit_thermocline(self._ds, **kwargs)
+
+    def replay(self, config: Any = None, **kwargs: Any) -> Any:
+        """ESC replay of thermocline tracking in this cast; see :func:`ctdkit.replay`."""
+        from ctdkit.esc import replay
+
+        return replay(self._ds, config, **kwargs)

@@ -29,6 +29,8 @@ SUBCOMMANDS = (
     "replay",
     "compare",
     "reproduce",
+    "derive",
+    "lake",
 )
 
 

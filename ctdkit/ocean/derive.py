@@ -60,7 +60,7 @@ def _position(ds: xr.Dataset, name: str, given: float | None, like: xr.DataArray
         raise ValueError(
             f"derive needs the cast's {name} [{'°N' if name == 'latitude' else '°E'}] and the "
             f"Dataset has none (no {name!r} variable or attribute): pass {name}=... "
-            "(ctdkit never assumes a position for TEOS-10)"
+            f"(CLI: --{name}); ctdkit never assumes a position for TEOS-10"
         )
     return float(value)
 

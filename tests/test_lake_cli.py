@@ -1,0 +1,102 @@
+"""``ctdkit lake`` and ``ctdkit derive`` end to end, and the ``ds.ctd`` methods of issue #17."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import warnings
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import ctdkit
+from ctdkit import lake
+
+
+def test_lake_csv_matches_rlakeanalyzer(run_cli, shared_data):
+    wtr = shared_data / "lake" / "Sparkling.daily.wtr"
+    bth = shared_data / "lake" / "Sparkling.bth"
+    res = run_cli("lake", wtr, "--bathymetry", bth, "--csv")
+    assert res.returncode == 0, res.stderr
+    rows = list(csv.DictReader(io.StringIO(res.stdout)))
+    ref = pd.read_csv(shared_data / "lake" / "reference" / "Sparkling.daily_rLakeAnalyzer.csv")
+    assert list(rows[0]) == [
+        "time",
+        "thermocline_depth",
+        "metalimnion_top",
+        "metalimnion_bottom",
+        "schmidt_stability",
+        "center_buoyancy",
+    ]
+    assert len(rows) == len(ref) == 200
+    for key, col in [
+        ("thermocline_depth", "thermo_depth"),
+        ("metalimnion_top", "meta_top"),
+        ("schmidt_stability", "schmidt_stability"),
+    ]:
+        ours = np.array([float(r[key]) for r in rows])
+        np.testing.assert_array_equal(np.isnan(ours), np.isnan(ref[col].values))
+        ok = ~np.isnan(ours)
+        np.testing.assert_allclose(ours[ok], ref[col].values[ok], rtol=1e-3, atol=0.01)
+    assert rows[0]["time"].startswith("2009-05-02T10:00")
+
+
+def test_lake_json_gives_null_where_mixed(run_cli, shared_data):
+    res = run_cli("lake", shared_data / "lake" / "Sparkling.daily.wtr", "--json")
+    assert res.returncode == 0, res.stderr
+    table = json.loads(res.stdout)
+    nulls = [r for r in table if r["thermocline_depth"] is None]
+    assert len(nulls) == 16 and all(r["metalimnion_top"] is None for r in nulls)
+    assert "schmidt_stability" not in table[0]  # no bathymetry given
+
+
+def test_lake_needs_an_output_format(run_cli, shared_data):
+    res = run_cli("lake", shared_data / "lake" / "Sparkling.daily.wtr")
+    assert res.returncode == 2 and "--json" in res.stderr
+
+
+def test_derive_writes_cf_netcdf(run_cli, shared_data, tmp_path):
+    out = tmp_path / "d.nc"
+    res = run_cli("derive", shared_data / "ctd" / "dPIRX010.cnv", out)
+    assert res.returncode == 0, res.stderr
+    ds = ctdkit.read(out)
+    assert ds["sigma0"].attrs["units"] == "kg m-3"
+    assert "derive: TEOS-10" in ds.attrs["history"]
+    assert 20 < float(ds["sigma0"].median()) < 28
+
+
+def test_derive_without_position_fails_clearly(run_cli, shared_data, tmp_path):
+    res = run_cli("derive", shared_data / "ctd" / "SBE19plus.cnv", tmp_path / "x.nc")
+    assert res.returncode == 1
+    assert "latitude" in res.stderr and "--latitude" in res.stderr
+    assert not (tmp_path / "x.nc").exists()
+
+
+def test_accessor_methods(shared_data):
+    ds = ctdkit.read_wtr(shared_data / "lake" / "Sparkling.daily.wtr")
+    bth = lake.read_bth(shared_data / "lake" / "Sparkling.bth")
+    dens = ds.ctd.thermocline_depth(method="density")
+    np.testing.assert_allclose(
+        dens.values, lake.thermocline_depth(ds["depth"].values, ds["temperature"].values)
+    )
+    grad = ds.ctd.thermocline_depth()
+    np.testing.assert_allclose(
+        grad.values, ctdkit.thermocline_depth(ds["depth"].values, ds["temperature"].values)[0]
+    )
+    assert ds.ctd.schmidt_stability(bth).attrs["units"] == "J m-2"
+    assert set(ds.ctd.metalimnion_depths().data_vars) == {"metalimnion_top", "metalimnion_bottom"}
+    assert ds.ctd.center_buoyancy().sizes["cast"] == 200
+    assert "sigma0" in ds.ctd.derive(freshwater=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        argo = ctdkit.read(shared_data / "argo" / "D4903224_012.nc")
+    mld = argo.ctd.mixed_layer_depth("density")
+    assert mld.sizes["cast"] == 2 and np.all(np.isfinite(mld.values))
+    with pytest.raises(ValueError, match="method"):
+        ds.ctd.thermocline_depth(method="spline")
+    binned = ctdkit.read(shared_data / "ctd" / "dPIRX010.cnv").ctd.select_leg().ctd.bin_average(2.0)
+    assert "depth" in binned.dims
+    assert math.isfinite(float(binned.ctd.thermocline_depth(method="density")))
