@@ -11,8 +11,10 @@ from ctdkit.plot.esc import plot_replay
 from ctdkit.plot.fit import plot_thermocline_fit
 from ctdkit.plot.profile import plot_flags, plot_gradient, plot_gradients
 from ctdkit.plot.reproduce import plot_figure
+from ctdkit.plot.section import plot_section
 from ctdkit.plot.spacing import plot_sensor_count, plot_spacing_error, plot_spacing_study
 from ctdkit.plot.trackers import plot_tracks
+from ctdkit.plot.ts import ts_diagram
 
 __all__: list[str] = [
     "plot_figure",
@@ -20,10 +22,12 @@ __all__: list[str] = [
     "plot_gradient",
     "plot_gradients",
     "plot_replay",
+    "plot_section",
     "plot_sensor_count",
     "plot_spacing_error",
     "plot_spacing_study",
     "plot_thermocline_fit",
     "plot_tracks",
     "save",
+    "ts_diagram",
 ]
