@@ -1,9 +1,11 @@
 """ctdkit.lake: rLakeAnalyzer parity (Read et al. 2011) on the shared Sparkling Lake chain.
 
 Oracle: ``lake/reference/Sparkling.daily_rLakeAnalyzer.csv`` (rLakeAnalyzer e74974f, R 4.2).
-The rows 2009-09-01 … 2009-11-17 are the held-back part (autumn cooling and turnover); the
-port was checked against R's source on the rows before, then run on these.  A literal,
-loop-by-loop port of the R functions (below) checks the vectorised kernels on random
+The rows are reported in two parts, before 2009-09-01 and the autumn cooling and turnover
+from then on.  Honest note: the port was debugged with all rows in view (the one change the
+oracle drove, ``>= 1`` in meta.depths' interpolation test, came from the newer R source), so
+the split is a report, not a blind check.  The untuned check is the literal, loop-by-loop
+port of the R functions (below), compared with the vectorised kernels on seeded random
 chains with NaN sensors and irregular depths that the oracle does not cover.
 """
 

@@ -48,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
         salinity_from=args.salinity_from,
     )
     write_netcdf(out, args.out)
-    added = [v for v in out.data_vars if v not in ds.data_vars]
+    added = [str(v) for v in out.data_vars if v not in ds.data_vars]
     if args.json:
         emit_json({"out": str(args.out), "added": added})
     else:

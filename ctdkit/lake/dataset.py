@@ -54,7 +54,9 @@ def profile_arrays(ds: xr.Dataset, variable: str = "temperature") -> tuple[np.nd
     ([0.0, 1.0], [10.0, 9.0])
     """
     if variable not in ds:
-        raise KeyError(f"variable {variable!r} not in the Dataset; found {sorted(ds.data_vars)}")
+        raise KeyError(
+            f"variable {variable!r} not in the Dataset; found {sorted(map(str, ds.data_vars))}"
+        )
     vdim = vertical_dim(ds)
     da = ds[variable].transpose(..., vdim)
     if "depth" not in ds.variables:

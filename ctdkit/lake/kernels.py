@@ -550,7 +550,7 @@ def max_buoyancy_frequency(depth: ArrayLike, temperature: ArrayLike) -> FloatArr
 def _r_seq(start: float, stop: float, by: float) -> FloatArray:
     """R's ``seq(start, stop, by = by)``."""
     n = int(np.floor((stop - start) / by + 1e-10))
-    return start + np.arange(n + 1) * by
+    return start + np.arange(n + 1, dtype=np.float64) * by
 
 
 def _schmidt_rows(

@@ -129,7 +129,7 @@ def derive(
     import gsw
 
     if "temperature" not in ds:
-        raise ValueError(f"derive needs 'temperature'; found {sorted(ds.data_vars)}")
+        raise ValueError(f"derive needs 'temperature'; found {sorted(map(str, ds.data_vars))}")
     vdim = vertical_dim(ds)
     t_da = ds["temperature"].transpose(..., vdim)
     dims = t_da.dims
@@ -180,7 +180,7 @@ def derive(
             )
             raise ValueError(
                 f"derive needs {want} and the Dataset has none "
-                f"(variables: {sorted(ds.data_vars)}); for a lake pass freshwater=True"
+                f"(variables: {sorted(map(str, ds.data_vars))}); for a lake pass freshwater=True"
             )
         lat = _position(ds, "latitude", latitude, t_da)
         lon = _position(ds, "longitude", longitude, t_da)
@@ -236,7 +236,7 @@ def mixed_layer(
         A ctdkit profile with ``depth``; for ``criterion="density"`` also what
         :func:`derive` needs (or ``sigma0`` already).
     criterion : {"density", "temperature"}, default "density"
-        Δσ0 = 0.03 kg m-3 or |ΔT| = 0.2 °C from 10 m.
+        Δσ0 = 0.03 kg m-3 or a temperature change ΔT = ±0.2 °C from 10 m.
     threshold : float, optional
         Override Δ (kg m-3 or °C).
     reference_depth : float, default 10.0

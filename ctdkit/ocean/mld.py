@@ -167,7 +167,7 @@ def mld_temperature(
     reference_depth: float = 10.0,
     reference_tolerance: float = REFERENCE_TOLERANCE,
 ) -> MixedLayerDepth:
-    """Temperature-threshold MLD: |ΔT| = 0.2 °C from 10 m (de Boyer Montégut et al. 2004).
+    """Temperature-threshold MLD: ΔT = ±0.2 °C from 10 m (de Boyer Montégut et al. 2004).
 
     Parameters
     ----------

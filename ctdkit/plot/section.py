@@ -81,7 +81,7 @@ def plot_section(
         xlabel = "time"
     else:
         x = np.arange(da.shape[0])
-        xlabel = da.dims[0]
+        xlabel = str(da.dims[0])
     z = ds["depth"].values
     mesh = ax.pcolormesh(x, z, da.values.T, shading="nearest", cmap=cmap)
     unit = da.attrs.get("units", "")
