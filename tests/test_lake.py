@@ -11,6 +11,8 @@ chains with NaN sensors and irregular depths that the oracle does not cover.
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -247,3 +249,29 @@ def test_cast_stack_with_2d_depths():
     s_tog = lake.schmidt_stability(z, t, [0, 20], [1e4, 0])
     s_alone = [float(lake.schmidt_stability(z[i], t[i], [0, 20], [1e4, 0])) for i in range(3)]
     np.testing.assert_allclose(s_tog, s_alone)
+
+
+def test_pylake_second_oracle(sparkling):
+    # pylake (a Python port with its own density, Chen & Millero 1986, and its own sub-sensor
+    # weighting) agrees on which days are mixed and on the sensor interval of the strongest
+    # gradient; on Sparkling's regular chain its depth is within 1e-3 m (median); on irregular
+    # synthetic chains only the interval is common (median difference ~0.1 m)
+    import pylake  # in the test extra: a missing pylake fails, never skips
+    ds, _, _ = sparkling
+    z = ds["depth"].values
+    rng = np.random.default_rng(11)
+    zs, ts = _random_chain(rng, 200)
+    ts = np.sort(np.where(np.isnan(ts), 10.0, ts), axis=-1)[:, ::-1]  # pylake needs full rows
+    for zz, tt in ((z, ds["temperature"].values), (zs, ts)):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            theirs = np.asarray(pylake.thermocline(tt, zz, s=0)[0], float)
+        ours = lake.thermocline_depth(zz, tt, seasonal=False)
+        np.testing.assert_array_equal(np.isnan(theirs), np.isnan(ours))
+        ok = np.isfinite(ours)
+        k = lake.thermocline_index(zz, tt, seasonal=False)[ok].astype(int)
+        assert np.all((theirs[ok] >= zz[k] - 1e-9) & (theirs[ok] <= zz[k + 1] + 1e-9))
+    assert np.median(np.abs(theirs[ok] - ours[ok])) < 0.2
+    sp = np.asarray(pylake.thermocline(ds["temperature"].values, z, s=0)[0], float)
+    th = lake.thermocline_depth(z, ds["temperature"].values, seasonal=False)
+    assert np.nanmedian(np.abs(sp - th)) < 1e-3
