@@ -257,6 +257,7 @@ def test_pylake_second_oracle(sparkling):
     # gradient; on Sparkling's regular chain its depth is within 1e-3 m (median); on irregular
     # synthetic chains only the interval is common (median difference ~0.1 m)
     import pylake  # in the test extra: a missing pylake fails, never skips
+
     ds, _, _ = sparkling
     z = ds["depth"].values
     rng = np.random.default_rng(11)
