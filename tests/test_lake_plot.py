@@ -43,3 +43,17 @@ def test_section_needs_binned_data():
     ds = ctdkit.make_profile(depth=[0.0, 1.0, 2.0], temperature=[10.0, 9.0, 8.0])
     with pytest.raises(ValueError, match="'depth' dimension"):
         cplot.plot_section(ds)
+
+
+def test_ts_diagram_keeps_wild_samples_off_the_axes(shared_data):
+    # dPIRX010's raw bottom samples read 100 °C / 100 g/kg: robust axes say how many are off
+    ds = ctdkit.read(shared_data / "ctd" / "dPIRX010.cnv")
+    ax = cplot.ts_diagram(ds)
+    notes = [t.get_text() for t in ax.texts if "outside" in t.get_text()]
+    assert len(notes) == 1 and 10 < int(notes[0].split()[0]) < 60
+    lo, hi = ax.get_ylim()
+    assert lo > -5 and hi < 35  # the tropical Atlantic water column, not the spikes
+    plt.close(ax.figure)
+    ax = cplot.ts_diagram(ds, robust=False)
+    assert not [t for t in ax.texts if "outside" in t.get_text()]
+    plt.close(ax.figure)

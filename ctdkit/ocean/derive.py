@@ -211,6 +211,11 @@ def derive(
         out["pressure_interface"] = xr.DataArray(
             pm, dims=idims, attrs={"long_name": "Pressure between levels", "units": "dbar"}
         )
+        if vdim in ds.coords and ds[vdim].ndim == 1:  # binned data: the interface depths
+            zc = np.asarray(ds[vdim].values, float)
+            out = out.assign_coords(
+                {idims[-1]: (idims[-1], 0.5 * (zc[1:] + zc[:-1]), {"units": "m"})}
+            )
     return add_history(
         out,
         f"derive: TEOS-10 with gsw {gsw.__version__}: "

@@ -16,6 +16,7 @@ def ts_diagram(
     *,
     color_by: str | None = "pressure",
     levels: int | np.ndarray = 10,
+    robust: bool = True,
     ax: Any = None,
     **derive_kwargs: Any,
 ) -> Any:
@@ -31,6 +32,11 @@ def ts_diagram(
         Variable that colours the points (``None``: one colour per cast).
     levels : int or array_like, default 10
         σ0 contour levels [kg m-3] (a count or the values).
+    robust : bool, default True
+        Limit the axes to the 2–98 percentiles of S_A and Θ (plus 15 %), so
+        a few wild samples (a raw cast's bottom, deck spikes) do not squash the
+        water masses; the number of points left outside is written on the plot.
+        False shows every point.
     ax : matplotlib.axes.Axes, optional
         Where to draw; a new figure if None.
     **derive_kwargs
@@ -68,10 +74,13 @@ def ts_diagram(
     ok = np.isfinite(sa) & np.isfinite(ct)
     if not ok.any():
         raise ValueError("ts_diagram: no level has both Absolute Salinity and Θ")
-    pad_s = 0.1 * max(np.ptp(sa[ok]), 0.05)
-    pad_t = 0.1 * max(np.ptp(ct[ok]), 0.5)
-    sg = np.linspace(sa[ok].min() - pad_s, sa[ok].max() + pad_s, 120)
-    tg = np.linspace(ct[ok].min() - pad_t, ct[ok].max() + pad_t, 120)
+    q = (2.0, 98.0) if robust else (0.0, 100.0)
+    slo, shi = np.percentile(sa[ok], q)
+    tlo, thi = np.percentile(ct[ok], q)
+    pad_s, pad_t = 0.15 * max(shi - slo, 0.05), 0.15 * max(thi - tlo, 0.5)
+    sg = np.linspace(slo - pad_s, shi + pad_s, 120)
+    tg = np.linspace(tlo - pad_t, thi + pad_t, 120)
+    outside = ok & ((sa < sg[0]) | (sa > sg[-1]) | (ct < tg[0]) | (ct > tg[-1]))
     sig = gsw.sigma0(*np.meshgrid(sg, tg))
     cs = ax.contour(sg, tg, sig, levels=levels, colors="0.6", linewidths=0.7)
     ax.clabel(cs, fmt="%.1f", fontsize=7)
@@ -82,6 +91,17 @@ def ts_diagram(
         ax.figure.colorbar(sc, ax=ax, label=f"{color_by} [{unit}]" if unit else color_by)
     else:
         ax.plot(sa.T if sa.ndim > 1 else sa, ct.T if ct.ndim > 1 else ct, ".", ms=3)
+    ax.set_xlim(sg[0], sg[-1])
+    ax.set_ylim(tg[0], tg[-1])
+    if outside.any():
+        ax.text(
+            0.02,
+            0.02,
+            f"{int(outside.sum())} points outside the axes (robust=False shows them)",
+            transform=ax.transAxes,
+            fontsize=7,
+            color="0.3",
+        )
     ax.set_xlabel("Absolute Salinity S$_A$ [g kg$^{-1}$]")
     ax.set_ylabel("Conservative Temperature Θ [°C]")
     ax.set_title("T–S diagram, σ$_0$ contours [kg m$^{-3}$]", fontsize=10)
