@@ -132,7 +132,10 @@ def _by_levels(
             zz = np.take_along_axis(zz, order, -1)
             tt = np.take_along_axis(tt, order, -1)
         if zz.shape[1] > 1 and np.any(np.diff(zz, axis=-1) == 0):
-            raise ValueError("depths must be unique within a profile (rLakeAnalyzer's rule)")
+            raise ValueError(
+                "depths must be unique within a profile (rLakeAnalyzer's rule); "
+                "bin a raw cast first (ctdkit.bin_average)"
+            )
         res = kernel(zz, tt)
         for key, val in res.items():
             if key not in out:
