@@ -64,6 +64,9 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
         "ctdkit.fit": ("fit_thermocline", "ThermoclineFit"),
         "ctdkit.thermocline": ("thermocline_depth", "mixed_layer_depth"),
     },
+    "Water properties and lakes": {
+        "ctdkit.ocean": ("derive",),
+    },
     "Sensor arrays: slopes and spacing": {
         "ctdkit.sensors.slopes": (
             "fit_sensor_slopes",
@@ -139,7 +142,7 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
         ),
     },
     "Submodules": {
-        "ctdkit": ("datasets", "gradient", "qc", "sensors", "thesis"),
+        "ctdkit": ("datasets", "gradient", "lake", "ocean", "qc", "sensors", "thesis"),
     },
 }
 

@@ -49,6 +49,15 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
         "fit a thermocline model (six-parameter, three-parameter, three-layer, tanh, "
         "logistic) to each cast",
     ),
+    "derive": (
+        "ctdkit.cli.derive",
+        "add TEOS-10 variables (gsw): salinity from conductivity, S_A, Θ, σ0, ρ, N²",
+    ),
+    "lake": (
+        "ctdkit.cli.lake",
+        "lake descriptors per profile (rLakeAnalyzer parity): thermocline, metalimnion, "
+        "Schmidt stability, centre of buoyancy",
+    ),
     "spacing": (
         "ctdkit.cli.spacing",
         "sensor count and sensor spacing error study (thesis chapter 5)",
