@@ -14,9 +14,13 @@ __all__ = [
     "FitWarning",
     "ImplausibleValueWarning",
     "InsufficientDataWarning",
+    "LimitExceededError",
     "MissingLatitudeWarning",
+    "OutputExistsError",
     "ProfileSchemaError",
     "ThresholdWarning",
+    "UnsafeFileError",
+    "WriteError",
 ]
 
 
@@ -30,6 +34,28 @@ class ProfileSchemaError(CtdkitError):
 
 class FileFormatError(CtdkitError):
     """A file cannot be parsed: the message names the file, line or variable."""
+
+
+class LimitExceededError(CtdkitError):
+    """An input or option asks for more work than a cap of :mod:`ctdkit.limits` allows."""
+
+
+class UnsafeFileError(FileFormatError):
+    """A file would make ctdkit read outside it (HDF5 external storage or links, plugins)."""
+
+
+class OutputExistsError(CtdkitError):
+    """An output file exists (pass ``overwrite=True``/``--overwrite``) or is one of the inputs."""
+
+
+class WriteError(OSError):
+    """Writing an output failed (disk full, folder missing, no permission); nothing was left.
+
+    ``str()`` is the one-line message; ``errno`` and ``filename`` are set as for ``OSError``.
+    """
+
+    def __str__(self) -> str:
+        return str(self.strerror)
 
 
 class CtdkitWarning(UserWarning):

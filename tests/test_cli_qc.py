@@ -66,23 +66,18 @@ def test_gradient_raw_cast_down_leg(capsys, shared_data):
 
 
 def test_cli_error_paths(capsys):
-    status, _, err = cli(
-        capsys,
-        "gradient",
-        "--profile",
-        "thesis-parabola",
-        "--method",
-        "moving-average",
-        "--window",
-        "0",
-    )
-    assert status == 1 and "window must be a positive integer" in err
-    status, _, err = cli(capsys, "qc", "--profile", "thesis-parabola", "--max-dt", "-2")
-    assert status == 1 and "max_dt must be finite and > 0" in err
+    # out-of-range option values are usage errors, refused by the parser (exit 2, issue #19)
+    for argv, msg in (
+        (["gradient", "--profile", "thesis-parabola", "--window", "0"], "integer >= 1"),
+        (["qc", "--profile", "thesis-parabola", "--max-dt", "-2"], "finite number > 0"),
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == 2 and msg in capsys.readouterr().err
     status, _, err = cli(capsys, "qc", "--profile", "thesis-parabola", "--leg", "down")
     assert status == 1 and "split_legs needs one raw cast" in err
     with pytest.raises(SystemExit) as exc:
         main(["qc", "--profile", "thesis-parabola", "--max-dz", "abc"])
-    assert exc.value.code == 2 and "expected a number or 'none'" in capsys.readouterr().err
+    assert exc.value.code == 2 and "or 'none'" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["gradient", "--profile", "thesis-parabola", "--method", "spline"])

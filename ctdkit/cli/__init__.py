@@ -59,6 +59,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("ctdkit: interrupted", file=sys.stderr)
         return 130
+    except MemoryError:
+        if debug:
+            raise
+        print(
+            f"ctdkit {args.command}: error: out of memory: the input or the options ask for more "
+            "than this machine has (see the caps of ctdkit.limits)",
+            file=sys.stderr,
+        )
+        return 1
     except (ValueError, TypeError, OSError, KeyError, LookupError) as exc:
         if debug:
             raise

@@ -5,26 +5,133 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
+from collections.abc import Callable, Iterable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
 __all__ = [
+    "COUNT",
+    "DEPTH",
     "ESC_OPTIONS",
+    "FINITE",
+    "INDEX",
+    "LATITUDE",
+    "POSITIVE",
+    "SEED",
     "add_common",
     "add_input",
+    "add_overwrite",
+    "check_out",
+    "check_replay",
     "emit_json",
     "esc_config",
     "load_input",
+    "number",
     "parse_var_map",
     "recorded_field",
+    "write_out",
 ]
+
+# --------------------------------------------------------------------------- option types
+
+
+def number(
+    *,
+    lo: float | None = None,
+    hi: float | Callable[[], float] | None = None,
+    lo_open: bool = False,
+    integer: bool = False,
+    none: bool = False,
+) -> Callable[[str], Any]:
+    """An argparse ``type``: a finite number in a range, else exit 2 with one line.
+
+    Parameters
+    ----------
+    lo, hi : float, optional
+        Bounds (inclusive; ``lo_open`` makes ``lo`` exclusive).  ``hi`` may be a
+        callable read at parse time (a cap of :mod:`ctdkit.limits`).
+    integer : bool, default False
+        Accept integers only.
+    none : bool, default False
+        Also accept ``none`` (returned as ``None``: a test switched off).
+
+    Examples
+    --------
+    >>> number(lo=0, lo_open=True)("0.5")
+    0.5
+    >>> number(lo=0, lo_open=True)("0")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: expected a finite number > 0; found '0'
+    >>> number(lo=-90, hi=90)("nan")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: expected a finite number in [-90, 90]; found 'nan'
+    """
+    kind = "an integer" if integer else "a finite number"
+
+    def parse(text: str) -> Any:
+        if none and text.strip().lower() == "none":
+            return None
+        top = hi() if callable(hi) else hi
+        if lo is not None and top is not None:
+            want = f"{kind} in {'(' if lo_open else '['}{lo:g}, {top:g}]"
+        elif lo is not None:
+            want = f"{kind} {'>' if lo_open else '>='} {lo:g}"
+        elif top is not None:
+            want = f"{kind} <= {top:g}"
+        else:
+            want = kind
+        try:
+            value: Any = int(text) if integer else float(text)
+        except ValueError:
+            value = None
+        ok = value is not None and math.isfinite(value)
+        ok = ok and (lo is None or (value > lo if lo_open else value >= lo))
+        ok = ok and (top is None or value <= top)
+        if not ok:
+            alt = " or 'none'" if none else ""
+            raise argparse.ArgumentTypeError(f"expected {want}{alt}; found {text!r}")
+        return value
+
+    parse.__name__ = "integer" if integer else "number"
+    return parse
+
+
+def _max_depth() -> float:
+    from ctdkit.limits import get_limit
+
+    return float(get_limit("max_depth_m"))
+
+
+#: Any finite number.
+FINITE = number()
+#: A finite number > 0 (time steps, spacings, gains that must be positive).
+POSITIVE = number(lo=0, lo_open=True)
+#: A depth [m]: 0 … ``max_depth_m`` of :mod:`ctdkit.limits` (12 000 m).
+DEPTH = number(lo=0, hi=_max_depth)
+#: A latitude [°N] in [−90, 90].
+LATITUDE = number(lo=-90, hi=90)
+#: An integer >= 1 (counts: realisations, windows, runs).
+COUNT = number(lo=1, integer=True)
+#: An integer >= 0 (indices: --cast).
+INDEX = number(lo=0, integer=True)
+#: A random seed: an integer >= 0 (numpy refuses negative seeds).
+SEED = number(lo=0, integer=True)
+
+#: argparse's test for "a negative number, not an option" without the exponent form
+#: (``-1e3``); with it, ``--K-zeta -1e3`` and ``--K-zeta=-1e3`` parse alike.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 
 def add_common(p: argparse.ArgumentParser) -> None:
-    """Add ``--json`` and ``--debug``."""
+    """Add ``--json`` and ``--debug``; let option values be negative numbers like ``-1e3``."""
+    p._negative_number_matcher = _NEGATIVE_NUMBER  # type: ignore[attr-defined]
     p.add_argument("--json", action="store_true", help="print machine-readable JSON on stdout")
     p.add_argument("--debug", action="store_true", help="show the full traceback on errors")
 
@@ -41,24 +148,123 @@ def add_input(p: argparse.ArgumentParser, *, builtin: bool = True, required: boo
         )
     p.add_argument(
         "--var",
-        action="append",
+        action=_VarAction,
         default=[],
         metavar="NAME=COLUMN",
         help="map an unrecognised column to a canonical variable (repeatable)",
     )
-    p.add_argument("--latitude", type=float, metavar="DEG", help="latitude for pressure→depth [°N]")
-    p.add_argument("--cast", type=int, metavar="N", help="cast number for files with several casts")
+    p.add_argument(
+        "--latitude", type=LATITUDE, metavar="DEG", help="latitude for pressure→depth [°N]"
+    )
+    p.add_argument(
+        "--cast", type=INDEX, metavar="N", help="cast number (0, 1, …) for files with several casts"
+    )
 
 
-def parse_var_map(items: list[str]) -> dict[str, str]:
-    """Parse repeated ``NAME=COLUMN`` options into a mapping."""
+def add_overwrite(p: argparse.ArgumentParser) -> None:
+    """Add ``--overwrite`` (replace existing outputs; an input is never replaced)."""
+    p.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace existing output files (never one of the inputs)",
+    )
+
+
+class _VarAction(argparse.Action):
+    """``--var NAME=COLUMN``, repeatable; a malformed or conflicting mapping exits 2."""
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:  # noqa: ANN001
+        items = [*(getattr(namespace, self.dest, None) or []), str(values)]
+        try:
+            parse_var_map(items)
+        except ValueError as exc:
+            raise argparse.ArgumentError(self, str(exc)) from None
+        setattr(namespace, self.dest, items)
+
+
+def parse_var_map(items: Iterable[str]) -> dict[str, str]:
+    """Parse repeated ``NAME=COLUMN`` options into a mapping.
+
+    Raises
+    ------
+    ValueError
+        An item without ``=``, a name given two columns, or a column given two names.
+
+    Examples
+    --------
+    >>> parse_var_map(["temperature=T1", "depth=Z"])
+    {'temperature': 'T1', 'depth': 'Z'}
+    >>> parse_var_map(["temperature=A", "depth=A"])
+    Traceback (most recent call last):
+    ...
+    ValueError: --var depth=A: column 'A' is already mapped to 'temperature'
+    """
     out: dict[str, str] = {}
     for item in items:
         name, sep, column = item.partition("=")
-        if not sep or not name.strip() or not column.strip():
+        name, column = name.strip(), column.strip()
+        if not sep or not name or not column:
             raise ValueError(f"--var expects NAME=COLUMN; found {item!r}")
-        out[name.strip()] = column.strip()
+        if name in out and out[name] != column:
+            raise ValueError(f"--var {item}: {name!r} is already mapped to column {out[name]!r}")
+        other = next((k for k, v in out.items() if v == column and k != name), None)
+        if other is not None:
+            raise ValueError(f"--var {item}: column {column!r} is already mapped to {other!r}")
+        out[name] = column
     return out
+
+
+# --------------------------------------------------------------------------- outputs
+
+
+def _inputs(args: argparse.Namespace) -> list[Any]:
+    files = [getattr(args, "file", None), *(getattr(args, "suite", None) or [])]
+    return [f for f in files if f]
+
+
+def check_out(args: argparse.Namespace, *paths: str | None) -> None:
+    """Check the outputs ``paths`` (default ``--out``) before any work: exists, is an input.
+
+    Raises :class:`~ctdkit.exceptions.OutputExistsError` (an existing output
+    without ``--overwrite``, or an input) or
+    :class:`~ctdkit.exceptions.WriteError` (folder missing, no permission).
+    """
+    from ctdkit._files import check_output
+
+    for path in paths or (getattr(args, "out", None),):
+        if path:
+            check_output(path, inputs=_inputs(args), overwrite=getattr(args, "overwrite", False))
+
+
+def write_out(args: argparse.Namespace, path: str, write: Callable[[Path], Any]) -> None:
+    """Write the output ``path`` atomically with ``write(tmp)`` (see :func:`check_out`)."""
+    from ctdkit._files import write_atomic
+
+    write_atomic(path, write, inputs=_inputs(args), overwrite=getattr(args, "overwrite", False))
+
+
+def check_replay(args: argparse.Namespace, config: Any) -> None:
+    """Bound a replay before it runs: steps ``--duration / dt``, the start depth.
+
+    Raises
+    ------
+    LimitExceededError
+        More than ``max_replay_steps`` steps (:mod:`ctdkit.limits`).
+    ValueError
+        ``--start-depth`` outside ``[z_top, z_bottom]`` (it is not clipped silently).
+    """
+    from ctdkit.limits import check_limit
+
+    steps = args.duration / config.dt
+    check_limit(
+        "max_replay_steps", steps, f"--duration {args.duration:.10g} / dt {config.dt:g}: steps"
+    )
+    start = getattr(args, "start_depth", None)
+    if start is not None and not config.z_top <= start <= config.z_bottom:
+        raise ValueError(
+            f"--start-depth {start:g} m is outside [z_top, z_bottom] = "
+            f"[{config.z_top:g}, {config.z_bottom:g}] m"
+        )
 
 
 def load_input(args: argparse.Namespace) -> xr.Dataset:

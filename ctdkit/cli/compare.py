@@ -7,13 +7,22 @@ from pathlib import Path
 from typing import Any
 
 from ctdkit.cli._common import (
+    DEPTH,
+    FINITE,
+    POSITIVE,
+    SEED,
     add_common,
     add_input,
+    add_overwrite,
+    check_out,
+    check_replay,
     emit_json,
     esc_config,
     load_input,
+    number,
     parse_var_map,
     recorded_field,
+    write_out,
 )
 
 
@@ -42,27 +51,29 @@ def register(sub: Any) -> None:
         metavar="NAME",
         help=f"trackers to run (default all: {', '.join(TRACKERS)})",
     )
-    p.add_argument("--duration", type=float, default=2500.0, metavar="S", help="simulated time [s]")
+    p.add_argument(
+        "--duration", type=POSITIVE, default=2500.0, metavar="S", help="simulated time [s]"
+    )
     p.add_argument(
         "--start-depth",
-        type=float,
+        type=DEPTH,
         metavar="M",
         help="start depth [m] (default 5 m above the true max-gradient depth)",
     )
-    p.add_argument("--dt", type=float, default=0.01, metavar="S", help="step [s] (default 0.01)")
-    p.add_argument("--z-top", type=float, metavar="M", help="shallowest allowed depth [m]")
+    p.add_argument("--dt", type=POSITIVE, default=0.01, metavar="S", help="step [s] (default 0.01)")
+    p.add_argument("--z-top", type=DEPTH, metavar="M", help="shallowest allowed depth [m]")
     p.add_argument(
         "--z-bottom",
-        type=float,
+        type=DEPTH,
         metavar="M",
         help="deepest allowed depth [m] (default 30 for built-ins, deepest bin of FILE)",
     )
-    p.add_argument("--A1", dest="a1", type=float, help="thesis ESC demodulation amplitude A1")
-    p.add_argument("--A2", dest="a2", type=float, help="thesis ESC perturbation amplitude A2 [m]")
-    p.add_argument("--K-zeta", dest="k_zeta", type=float, help="thesis ESC integrator gain K_zeta")
-    p.add_argument("--omega", type=float, help="thesis ESC perturbation frequency [rad/s]")
-    p.add_argument("--noise", type=float, metavar="SIGMA", help="sensor noise sigma [°C]")
-    p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
+    p.add_argument("--A1", dest="a1", type=FINITE, help="thesis ESC demodulation amplitude A1")
+    p.add_argument("--A2", dest="a2", type=FINITE, help="thesis ESC perturbation amplitude A2 [m]")
+    p.add_argument("--K-zeta", dest="k_zeta", type=FINITE, help="thesis ESC integrator gain K_zeta")
+    p.add_argument("--omega", type=POSITIVE, help="thesis ESC perturbation frequency [rad/s]")
+    p.add_argument("--noise", type=number(lo=0), metavar="SIGMA", help="sensor noise sigma [°C]")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the sensor noise (default 0)")
     p.add_argument("--leg", choices=("down", "up"), default="down", help="leg of a raw FILE")
     p.add_argument(
         "--time-varying", action="store_true", help="use every leg/cast of FILE as T(z, t)"
@@ -79,6 +90,7 @@ def register(sub: Any) -> None:
         metavar="TABLE",
         help="write the table to TABLE (.csv or .md; with --suite default: print markdown)",
     )
+    add_overwrite(p)
     add_common(p)
     p.set_defaults(func=run)
 
@@ -89,7 +101,7 @@ def _read(path: str, args: argparse.Namespace) -> Any:
     return read(path, variables=parse_var_map(args.var) or None, latitude=args.latitude)
 
 
-def _write_table(df: Any, out: str | None) -> None:
+def _write_table(df: Any, out: str | None, args: argparse.Namespace) -> None:
     from ctdkit.trackers.comparison import to_markdown
 
     if out is None:
@@ -97,9 +109,9 @@ def _write_table(df: Any, out: str | None) -> None:
         return
     suffix = Path(out).suffix.lower()
     if suffix == ".csv":
-        df.to_csv(out, index=False)
+        write_out(args, out, lambda tmp: df.to_csv(tmp, index=False))
     elif suffix in (".md", ".markdown"):
-        Path(out).write_text(to_markdown(df) + "\n", encoding="utf-8")
+        write_out(args, out, lambda tmp: tmp.write_text(to_markdown(df) + "\n", encoding="utf-8"))
     else:
         raise ValueError(f"--out must end in .csv or .md; found {out!r}")
 
@@ -109,6 +121,7 @@ def _run_suite(args: argparse.Namespace) -> int:
 
     if args.file or args.profile:
         raise ValueError("--suite takes its files after --suite, not FILE or --profile")
+    check_replay(args, esc_config(args))
     df = compare_suite(
         trackers=args.trackers, config=esc_config(args), duration=args.duration, rng=args.seed
     )
@@ -121,14 +134,15 @@ def _run_suite(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(table.to_dict("records"))
     else:
-        _write_table(table, args.out)
+        _write_table(table, args.out, args)
     if args.json and args.out:
-        _write_table(table, args.out)
+        _write_table(table, args.out, args)
     return 0
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit compare``."""
+    check_out(args)
     if args.suite is not None:
         return _run_suite(args)
     from ctdkit.trackers.comparison import compare, suite_table, to_markdown
@@ -138,6 +152,7 @@ def run(args: argparse.Namespace) -> int:
         source, config = args.profile, esc_config(args)
     else:
         source, config = recorded_field(ds, args)
+    check_replay(args, config)
     result = compare(
         source,
         args.trackers,
@@ -152,7 +167,7 @@ def run(args: argparse.Namespace) -> int:
 
         save(plot_tracks(result), args.plot)
     if args.out:
-        _write_table(suite_table(rows), args.out)
+        _write_table(suite_table(rows), args.out, args)
     if args.json:
         emit_json(rows)
         return 0

@@ -5,7 +5,14 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ctdkit.cli._common import add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import (
+    add_common,
+    add_input,
+    add_overwrite,
+    check_out,
+    emit_json,
+    load_input,
+)
 
 
 def register(sub: Any) -> None:
@@ -17,6 +24,7 @@ def register(sub: Any) -> None:
     )
     add_input(p, builtin=False)
     p.add_argument("out", metavar="OUT.nc", help="netCDF file to write")
+    add_overwrite(p)
     add_common(p)
     p.set_defaults(func=run)
 
@@ -25,8 +33,9 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit convert``."""
     from ctdkit.io import write_netcdf
 
+    check_out(args)
     ds = load_input(args)
-    write_netcdf(ds, args.out)
+    write_netcdf(ds, args.out, overwrite=args.overwrite, inputs=[args.file])
     if args.json:
         emit_json({"out": args.out, "samples": int(ds["temperature"].size)})
     else:

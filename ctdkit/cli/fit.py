@@ -8,7 +8,14 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.cli._common import add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import (
+    add_common,
+    add_input,
+    add_overwrite,
+    check_out,
+    emit_json,
+    load_input,
+)
 from ctdkit.fit import fit_thermocline, fitted_dataset
 from ctdkit.thermocline import MODELS
 
@@ -27,12 +34,14 @@ def register(sub: Any) -> None:
     p.add_argument("--variable", default="temperature", help="temperature variable to fit")
     p.add_argument("--plot", metavar="PNG", help="draw the cast, the fit and the gradient")
     p.add_argument("--out", metavar="OUT.nc", help="write the fitted parameters to netCDF")
+    add_overwrite(p)
     add_common(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit fit``."""
+    check_out(args)
     ds = load_input(args)
     fit = fit_thermocline(ds, model=args.model, variable=args.variable)
     summary = fit.summary()
@@ -48,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         from ctdkit.io import write_netcdf
 
-        write_netcdf(out, args.out)
+        write_netcdf(out, args.out, overwrite=args.overwrite, inputs=[args.file])
     if args.plot:
         if fit.is_batch:
             raise ValueError("--plot draws one cast: choose it with --cast N")

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.cli._common import add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import COUNT, POSITIVE, add_common, add_input, emit_json, load_input
 
 
 def register(sub: Any) -> None:
@@ -28,14 +28,14 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--window",
-        type=int,
+        type=COUNT,
         default=10,
         metavar="N",
         help="moving-average window [points] (default 10)",
     )
     p.add_argument(
         "--spacing",
-        type=float,
+        type=POSITIVE,
         default=1.0,
         metavar="M",
         help="bin spacing [m] (default 1; the thesis fig. 4.7 uses 1.6)",

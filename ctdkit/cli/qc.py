@@ -5,19 +5,22 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ctdkit.cli._common import add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import (
+    COUNT,
+    add_common,
+    add_input,
+    add_overwrite,
+    check_out,
+    emit_json,
+    load_input,
+    number,
+)
 
 METHODS = ("thesis", "wild-edit", "median-mad")
 
 
-def _threshold(text: str) -> float | None:
-    """A threshold option: a number, or ``none`` to switch the test off."""
-    if text.strip().lower() == "none":
-        return None
-    try:
-        return float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number or 'none'; found {text!r}") from None
+#: A threshold option: a number > 0, or ``none`` to switch the test off.
+_threshold = number(lo=0, lo_open=True, none=True)
 
 
 def register(sub: Any) -> None:
@@ -42,7 +45,7 @@ def register(sub: Any) -> None:
         help="thesis: depth jump [m] (none: off; use it for binned casts)",
     )
     p.add_argument("--max-dtdz", type=_threshold, default=2.0, help="thesis: |dT/dZ| [°C/m]")
-    p.add_argument("--max-run", type=int, help="thesis: re-anchor after N rejections in a row")
+    p.add_argument("--max-run", type=COUNT, help="thesis: re-anchor after N rejections in a row")
     p.add_argument(
         "--leg",
         choices=("all", "down", "up"),
@@ -50,6 +53,7 @@ def register(sub: Any) -> None:
         help="test one leg of a raw cast only (default all samples)",
     )
     p.add_argument("--out", metavar="OUT.nc", help="write the flagged Dataset as netCDF")
+    add_overwrite(p)
     add_common(p)
     p.set_defaults(func=run)
 
@@ -58,6 +62,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit qc``."""
     import ctdkit
 
+    check_out(args)
     ds = load_input(args)
     if args.leg != "all":
         ds = ctdkit.select_leg(ds, args.leg)
@@ -79,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         from ctdkit.io import write_netcdf
 
-        write_netcdf(out, args.out)
+        write_netcdf(out, args.out, overwrite=args.overwrite, inputs=[args.file])
         info["out"] = args.out
     if args.json:
         emit_json(info)

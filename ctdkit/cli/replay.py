@@ -6,12 +6,21 @@ import argparse
 from typing import Any
 
 from ctdkit.cli._common import (
+    DEPTH,
+    FINITE,
+    POSITIVE,
+    SEED,
     add_common,
     add_input,
+    add_overwrite,
+    check_out,
+    check_replay,
     emit_json,
     esc_config,
     load_input,
+    number,
     recorded_field,
+    write_out,
 )
 
 #: Keys of ``--json`` (a contract).
@@ -45,23 +54,23 @@ def register(sub: Any) -> None:
         "binned) or a built-in --profile.",
     )
     add_input(p)
-    p.add_argument("--A1", dest="a1", type=float, help="demodulation amplitude (0.5)")
-    p.add_argument("--A2", dest="a2", type=float, help="perturbation amplitude [m] (1)")
-    p.add_argument("--K-zeta", dest="k_zeta", type=float, help="integrator gain (10)")
-    p.add_argument("--omega", type=float, help="perturbation frequency [rad/s] (0.21)")
-    p.add_argument("--phi", type=float, help="demodulation phase [rad] (0)")
-    p.add_argument("--duration", type=float, default=2500.0, metavar="S", help="time [s]")
-    p.add_argument("--start-depth", type=float, metavar="M", help="start depth [m]")
-    p.add_argument("--dt", type=float, metavar="S", help="step [s] (0.001)")
-    p.add_argument("--z-top", type=float, metavar="M", help="upper limit [m] (0.675)")
+    p.add_argument("--A1", dest="a1", type=FINITE, help="demodulation amplitude (0.5)")
+    p.add_argument("--A2", dest="a2", type=FINITE, help="perturbation amplitude [m] (1)")
+    p.add_argument("--K-zeta", dest="k_zeta", type=FINITE, help="integrator gain (10)")
+    p.add_argument("--omega", type=POSITIVE, help="perturbation frequency [rad/s] (0.21)")
+    p.add_argument("--phi", type=FINITE, help="demodulation phase [rad] (0)")
+    p.add_argument("--duration", type=POSITIVE, default=2500.0, metavar="S", help="time [s]")
+    p.add_argument("--start-depth", type=DEPTH, metavar="M", help="start depth [m]")
+    p.add_argument("--dt", type=POSITIVE, metavar="S", help="step [s] (0.001)")
+    p.add_argument("--z-top", type=DEPTH, metavar="M", help="upper limit [m] (0.675)")
     p.add_argument(
         "--z-bottom",
-        type=float,
+        type=DEPTH,
         metavar="M",
         help="lower limit [m] (default 30 for built-ins, the deepest binned depth of FILE)",
     )
-    p.add_argument("--noise", type=float, metavar="SIGMA", help="sensor noise [°C] (0)")
-    p.add_argument("--seed", type=int, metavar="S", help="seed of the sensor noise")
+    p.add_argument("--noise", type=number(lo=0), metavar="SIGMA", help="sensor noise [°C] (0)")
+    p.add_argument("--seed", type=SEED, metavar="S", help="seed of the sensor noise")
     p.add_argument("--mission", choices=MISSIONS, default="esc", help="mission logic (fig. 3.5)")
     p.add_argument("--leg", choices=("down", "up"), default="down", help="leg of FILE to use")
     p.add_argument(
@@ -69,6 +78,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--plot", metavar="PNG", help="save a figure like thesis fig. 6.31/7.2")
     p.add_argument("--out", metavar="OUT.nc", help="write the time series to netCDF")
+    add_overwrite(p)
     add_common(p)
     p.set_defaults(func=run)
 
@@ -80,6 +90,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.profile and args.file:
         raise ValueError("give FILE or --profile NAME, not both")
+    check_out(args)
     if args.profile or not args.file:
         if not args.profile:
             raise ValueError("no input: give FILE or --profile NAME")
@@ -87,6 +98,7 @@ def run(args: argparse.Namespace) -> int:
         cfg = esc_config(args)  # built-ins: the thesis's z_bottom = 30 m unless --z-bottom
     else:
         source, cfg = recorded_field(load_input(args), args)
+    check_replay(args, cfg)
     result = replay(
         source,
         cfg,
@@ -97,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
     )
     metrics = result.metrics.to_dict()
     if args.out:
-        result.series.to_netcdf(args.out)
+        write_out(args, args.out, result.series.to_netcdf)
     if args.plot:
         from ctdkit.plot import plot_replay, save
 

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
-from ctdkit.cli._common import add_common, emit_json
+from ctdkit.cli._common import COUNT, SEED, add_common, add_overwrite, check_out, emit_json
 
 
 def register(sub: Any) -> None:
@@ -26,14 +27,15 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--data", metavar="DIR", help="folder of real casts, e.g. ../shared/data (optional)"
     )
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (0)")
+    p.add_argument("--seed", type=SEED, default=0, metavar="S", help="random seed (0)")
     p.add_argument(
         "--realisations",
-        type=int,
+        type=COUNT,
         default=100,
         metavar="N",
         help="noisy realisations of the chapter-5 studies (100, as the thesis)",
     )
+    add_overwrite(p)
     add_common(p)
     p.set_defaults(func=run)
 
@@ -44,6 +46,8 @@ def run(args: argparse.Namespace) -> int:
 
     if args.realisations < 1:
         raise ValueError(f"--realisations must be >= 1; found {args.realisations}")
+    if Path(args.out).is_dir():  # a folder of an earlier run: its results are not replaced
+        check_out(args, *(str(Path(args.out) / n) for n in ("results.json", "REPORT.md")))
     result = reproduce(
         args.out, only=args.only, data=args.data, seed=args.seed, realisations=args.realisations
     )

@@ -6,7 +6,7 @@ import argparse
 import os
 from typing import Any
 
-from ctdkit.cli._common import add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import COUNT, SEED, add_common, add_input, emit_json, load_input
 
 #: Built-in profiles of the thesis spacing study (§5.1.2) and the sensor-count default.
 STUDY_PROFILES = ("logistic", "tanh")
@@ -30,9 +30,9 @@ def register(sub: Any) -> None:
             action.help = "a built-in profile NAME (ctdkit.datasets.names()) or a cast FILE"
     p.add_argument("--plot", metavar="PNG", help="draw figures like 5.3/5.4 and 5.7/5.8")
     p.add_argument(
-        "--realisations", type=int, default=100, metavar="N", help="noisy realisations (100)"
+        "--realisations", type=COUNT, default=100, metavar="N", help="noisy realisations (100)"
     )
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (0)")
+    p.add_argument("--seed", type=SEED, default=0, metavar="S", help="random seed (0)")
     add_common(p)
     p.set_defaults(func=run)
 

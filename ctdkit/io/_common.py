@@ -16,7 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.exceptions import FileFormatError
+from ctdkit._files import check_input_file
+from ctdkit.exceptions import CtdkitError, FileFormatError, LimitExceededError
+from ctdkit.limits import check_limit, inflation_cap
 
 __all__ = [
     "PathLike",
@@ -47,21 +49,25 @@ def open_bytes(path: PathLike) -> tuple[bytes, str]:
     ------
     FileNotFoundError
         If ``path`` does not exist.
+    IsADirectoryError
+        If ``path`` is a folder.
     FileFormatError
-        If the file is a damaged archive or a zip with no or several members.
+        If the file is a damaged archive or a zip with no or several members,
+        or not a regular file (FIFO, device).
+    LimitExceededError
+        If the file, or its inflated content, is larger than the caps of
+        :mod:`ctdkit.limits` (``max_input_bytes``, ``max_inflation_ratio``).
     """
     p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(f"{p}: no such file")
-    if p.is_dir():
-        raise IsADirectoryError(f"{p}: is a directory, expected a cast file")
+    st = check_input_file(p)
+    check_limit("max_input_bytes", st.st_size, f"{p}: file size [bytes]")
     raw = p.read_bytes()
     name = p.name
     try:
         if raw[:2] == b"\x1f\x8b":
-            raw = gzip.decompress(raw)
+            raw = _inflate(gzip.GzipFile(fileobj=io.BytesIO(raw)), len(raw), p)
         elif raw[:3] == b"BZh":
-            raw = bz2.decompress(raw)
+            raw = _inflate(bz2.BZ2File(io.BytesIO(raw)), len(raw), p)
         elif raw[:4] == b"PK\x03\x04":
             with zipfile.ZipFile(io.BytesIO(raw)) as zf:
                 members = [m for m in zf.namelist() if not m.endswith("/")]
@@ -69,15 +75,30 @@ def open_bytes(path: PathLike) -> tuple[bytes, str]:
                     raise FileFormatError(
                         f"{p}: expected a zip archive with exactly one file; found {members}"
                     )
-                raw = zf.read(members[0])
+                with zf.open(members[0]) as member:
+                    raw = _inflate(member, len(raw), p)
                 return raw, Path(members[0]).name
     except (OSError, EOFError, ValueError, zipfile.BadZipFile, zlib.error) as exc:
-        if isinstance(exc, FileFormatError):
+        if isinstance(exc, CtdkitError):
             raise
         raise FileFormatError(f"{p}: damaged compressed file ({exc})") from None
     if name.lower().endswith(_COMPRESSED):
         name = name[: name.rfind(".")]
     return raw, name
+
+
+def _inflate(stream: Any, compressed: int, path: Path) -> bytes:
+    """Read a decompressing ``stream`` up to :func:`ctdkit.limits.inflation_cap` bytes."""
+    cap = inflation_cap(compressed)
+    raw = stream.read(cap + 1)
+    if len(raw) > cap:
+        raise LimitExceededError(
+            f"{path}: inflates to more than {cap} bytes from {compressed} compressed (a "
+            f"decompression bomb?); the cap is min(max_input_bytes, max(max_inflation_ratio × "
+            "compressed size, min_inflation_cap)): raise it with CTDKIT_MAX_INFLATION_RATIO or "
+            "CTDKIT_MAX_INPUT_BYTES"
+        )
+    return raw
 
 
 def read_text(path: PathLike) -> tuple[str, str]:
@@ -132,7 +153,8 @@ def unique_name(name: str, taken: Iterable[str]) -> str:
     >>> unique_name("scan", {"scan"})
     'scan_2'
     """
-    taken = set(taken)
+    if not isinstance(taken, (set, frozenset, dict)):
+        taken = set(taken)  # a set given is used as is: copying it made wide files quadratic
     if name not in taken:
         return name
     k = 2
@@ -226,7 +248,10 @@ def parse_table(
     ------
     FileFormatError
         Inconsistent field counts or non-numeric values, naming the line.
+    LimitExceededError
+        More than ``max_columns`` columns (:mod:`ctdkit.limits`).
     """
+    check_limit("max_columns", ncols, f"{path}: columns")
     if not na_values and lines:
         # Fast path (numpy's C parser); any irregularity falls through to the checks below.
         try:

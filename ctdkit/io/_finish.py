@@ -55,9 +55,10 @@ def finish_cast(
         attrs={k: v for k, v in (attrs or {}).items() if v is not None},
         validate=False,
     )
+    variables = ds.variables  # Variables, not ds[name]: a DataArray per name is O(n_vars)
     for name, a in (var_attrs or {}).items():
-        if name in ds.variables:
-            ds[name].attrs = {**ds[name].attrs, **a}
+        if name in variables:
+            variables[name].attrs = {**variables[name].attrs, **a}
     depth = ds["depth"].values
     missing = ~np.isfinite(depth)
     if missing.any():

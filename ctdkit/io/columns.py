@@ -137,7 +137,8 @@ def columns_to_cast(
             values = pd.to_numeric(pd.Series(values), errors="coerce").to_numpy()
             if not np.isfinite(values).any():
                 continue
-        name = unique_name(sanitize_name(col), taken | set(extra))
+        name = unique_name(sanitize_name(col), taken)
+        taken.add(name)  # grown in place: a new set per column was quadratic in wide files
         extra[name] = values
         extra_attrs[name] = {**dict((var_attrs or {}).get(col, {})), "source_name": col}
     order = None

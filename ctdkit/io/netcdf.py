@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import warnings
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from datetime import datetime
 from typing import Any, Literal
 
@@ -12,14 +12,29 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ctdkit._files import write_atomic
 from ctdkit._validation import check_choice
-from ctdkit.exceptions import FileFormatError, InsufficientDataWarning, MissingLatitudeWarning
+from ctdkit.exceptions import (
+    FileFormatError,
+    InsufficientDataWarning,
+    LimitExceededError,
+    MissingLatitudeWarning,
+    UnsafeFileError,
+)
 from ctdkit.io._common import PathLike, open_bytes
 from ctdkit.io.columns import columns_to_cast
+from ctdkit.limits import check_limit, inflation_cap
 from ctdkit.profile import ASSUMED_LATITUDE, add_history, pressure_to_depth, validate_profile
 from ctdkit.variables import CAST_DIM, SAMPLE_DIM, cf_attrs
 
-__all__ = ["ARGO_GOOD_FLAGS", "ARGO_QC_ATTRS", "read_netcdf", "write_netcdf"]
+__all__ = [
+    "ARGO_GOOD_FLAGS",
+    "ARGO_QC_ATTRS",
+    "HDF5_BUILTIN_FILTERS",
+    "check_hdf5_safe",
+    "read_netcdf",
+    "write_netcdf",
+]
 
 #: Marker written by :func:`write_netcdf` in the global attributes.
 FORMAT_MARKER = "ctdkit-cf-1"
@@ -47,18 +62,107 @@ def _open(path: PathLike) -> xr.Dataset:
     raw, _ = open_bytes(path)
     if not raw:
         raise FileFormatError(f"{path}: empty file (0 bytes); expected netCDF")
+    if raw[:4] == b"\x89HDF":
+        check_hdf5_safe(raw, path)
     try:
         nc = netCDF4.Dataset("inmemory.nc", mode="r", memory=raw)
-    except OSError as exc:
+    except (OSError, RuntimeError, ValueError) as exc:
         raise FileFormatError(
             f"{path}: not a readable netCDF file, damaged or truncated (the netCDF library: "
-            f"{exc.strerror or exc}); expected a complete netCDF-3 or netCDF-4 file"
+            f"{getattr(exc, 'strerror', None) or exc}); expected a complete netCDF-3 or "
+            "netCDF-4 file"
         ) from None
-    store = xr.backends.NetCDF4DataStore(nc)
     try:
+        _check_declared_size(nc, len(raw), path)
+        store = xr.backends.NetCDF4DataStore(nc)
         return xr.open_dataset(store).load()
+    except (OSError, RuntimeError, IndexError) as exc:
+        raise FileFormatError(
+            f"{path}: damaged or truncated netCDF: its data cannot be read (the netCDF "
+            f"library: {' '.join(str(exc).split())}); expected a complete netCDF file"
+        ) from None
     finally:
         nc.close()
+
+
+#: HDF5 filters netCDF-4 writes without plugins (deflate, shuffle, fletcher32, szip,
+#: n-bit, scale-offset); any other id is a user-defined filter (a plugin library).
+HDF5_BUILTIN_FILTERS = (1, 2, 3, 4, 5, 6)
+
+
+def check_hdf5_safe(raw: bytes, path: PathLike) -> None:
+    """Refuse an HDF5 (netCDF-4) file that would make the library read outside it.
+
+    External storage (a dataset whose bytes live in another file, e.g.
+    ``/etc/passwd``), external links, virtual datasets (mappings onto other
+    files) and user-defined filters (plugin libraries loaded at read time) are
+    each a :class:`~ctdkit.exceptions.UnsafeFileError`.  The check reads only
+    the metadata, with h5py, before any data is read.
+
+    Raises
+    ------
+    UnsafeFileError
+        Naming the file, the object and what it points to.
+    """
+    import io
+
+    import h5py
+
+    try:
+        f = h5py.File(io.BytesIO(raw), "r")
+    except (OSError, RuntimeError, ValueError):
+        return  # not readable as HDF5: the netCDF library gives the error
+    problems: list[str] = []  # collected: h5py's visitors must not raise
+
+    def link(name: str) -> None:
+        lk = f.get(name, getlink=True)
+        if isinstance(lk, h5py.ExternalLink):
+            problems.append(f"{name!r} is an external link to {lk.filename}:{lk.path}")
+
+    def obj(name: str, item: Any) -> None:
+        if not isinstance(item, h5py.Dataset):
+            return
+        if item.external:
+            files = sorted({str(e[0]) for e in item.external})
+            problems.append(f"variable {name!r} has external storage in {files}")
+        if item.is_virtual:
+            files = sorted({str(m.file_name) for m in item.virtual_sources()})
+            problems.append(f"variable {name!r} is a virtual dataset mapped onto {files}")
+        dcpl = item.id.get_create_plist()
+        for i in range(dcpl.get_nfilters()):
+            code = dcpl.get_filter(i)[0]
+            if code not in HDF5_BUILTIN_FILTERS:
+                problems.append(f"variable {name!r} needs the user-defined HDF5 filter {code}")
+
+    try:
+        with f:
+            f.visit_links(link)
+            f.visititems(obj)
+    except (OSError, RuntimeError, ValueError, KeyError):
+        pass  # damaged metadata: the netCDF library gives the error
+    if problems:
+        raise UnsafeFileError(
+            f"{path}: {problems[0]}; ctdkit reads only data stored inside the file (an "
+            "untrusted netCDF-4 file could make the library read other files or load plugins)"
+        )
+
+
+def _check_declared_size(nc: Any, nbytes: int, path: PathLike) -> None:
+    """Caps of :mod:`ctdkit.limits` on what a netCDF file declares, before reading data."""
+    check_limit("max_columns", len(nc.variables), f"{path}: number of variables")
+    for name, dim in nc.dimensions.items():
+        check_limit("max_samples", len(dim), f"{path}: dimension {name!r} length")
+    total = 0
+    for var in nc.variables.values():
+        total += int(np.prod(var.shape, dtype=np.float64)) * getattr(var.dtype, "itemsize", 8)
+    cap = inflation_cap(nbytes)
+    if total > cap:
+        raise LimitExceededError(
+            f"{path}: its variables declare {total} bytes from a {nbytes}-byte file, more than "
+            f"the cap {cap} (min(max_input_bytes, max(max_inflation_ratio × file size, "
+            "min_inflation_cap))): raise it with CTDKIT_MAX_INFLATION_RATIO or "
+            "CTDKIT_MAX_INPUT_BYTES"
+        )
 
 
 def read_netcdf(
@@ -106,7 +210,7 @@ def read_netcdf(
     check_choice(qc, "qc", ("keep", "mask"))
     ds = _open(path)
     if ds.attrs.get("ctdkit_format") == FORMAT_MARKER:
-        return _decode_ctdkit(ds)
+        return _decode_ctdkit(ds, path)
     if "N_PROF" in ds.dims and ("TEMP" in ds.variables or "PRES" in ds.variables):
         return _read_argo(ds, path, latitude=latitude, adjusted=adjusted, qc=qc)
     return _read_trajectory(ds, path, variables=variables, latitude=latitude)
@@ -143,7 +247,13 @@ def _decode_attr(kind: str, value: Any) -> Any:
     return value
 
 
-def write_netcdf(ds: xr.Dataset, path: PathLike) -> None:
+def write_netcdf(
+    ds: xr.Dataset,
+    path: PathLike,
+    *,
+    overwrite: bool = False,
+    inputs: Iterable[PathLike | None] = (),
+) -> None:
     """Write a ctdkit Dataset as CF netCDF-4 that :func:`read_netcdf` reads back exactly.
 
     Every variable, coordinate, flag variable (``flag_values``,
@@ -158,12 +268,24 @@ def write_netcdf(ds: xr.Dataset, path: PathLike) -> None:
     ds : xarray.Dataset
         A profile Dataset (checked with :func:`ctdkit.validate_profile`).
     path : str or path-like
-        Output file.
+        Output file, written to a temporary file in its folder and renamed into
+        place (:func:`ctdkit._files.write_atomic`): a failure leaves the old
+        file, or nothing.
+    overwrite : bool, default False
+        Replace an existing ``path``.
+    inputs : iterable of path-like, optional
+        The files ``ds`` was read from: ``path`` must not be one of them (same
+        inode), whatever ``overwrite`` says.  The Dataset's ``source_file``
+        attribute is always checked.
 
     Raises
     ------
     TypeError
         An attribute value of a type that cannot be stored (named in the message).
+    OutputExistsError
+        ``path`` exists and ``overwrite`` is false, or ``path`` is an input.
+    WriteError
+        The write failed (disk full, folder missing, no permission): one line.
 
     Examples
     --------
@@ -196,7 +318,13 @@ def write_netcdf(ds: xr.Dataset, path: PathLike) -> None:
     out.attrs["ctdkit_format"] = FORMAT_MARKER
     if encoded:
         out.attrs[_ENCODED] = json.dumps(encoded)
-    out.to_netcdf(path, engine="netcdf4")
+    sources = [ds.attrs.get("source_file")] if isinstance(ds.attrs.get("source_file"), str) else []
+    write_atomic(
+        path,
+        lambda tmp: out.to_netcdf(tmp, engine="netcdf4"),
+        inputs=[*inputs, *sources],
+        overwrite=overwrite,
+    )
 
 
 def _plain(attrs: Mapping[str, Any]) -> dict[str, Any]:
@@ -204,16 +332,24 @@ def _plain(attrs: Mapping[str, Any]) -> dict[str, Any]:
     return {k: v.item() if isinstance(v, np.generic) else v for k, v in attrs.items()}
 
 
-def _decode_ctdkit(ds: xr.Dataset) -> xr.Dataset:
-    encoded = json.loads(ds.attrs.get(_ENCODED, "{}"))
-    attrs = {k: v for k, v in _plain(ds.attrs).items() if k not in ("ctdkit_format", _ENCODED)}
-    for name in ds.variables:
-        ds[name].attrs = _plain(ds[name].attrs)
-    for key, kind in encoded.items():
-        scope, _, name = key.partition(":")
-        target = attrs if scope == "" else ds[scope].attrs
-        if name in target:
-            target[name] = _decode_attr(kind, target[name])
+def _decode_ctdkit(ds: xr.Dataset, path: PathLike) -> xr.Dataset:
+    try:
+        encoded = json.loads(ds.attrs.get(_ENCODED, "{}"))
+        if not isinstance(encoded, dict):
+            raise TypeError(f"a JSON {type(encoded).__name__}, not an object")
+        attrs = {k: v for k, v in _plain(ds.attrs).items() if k not in ("ctdkit_format", _ENCODED)}
+        for name in ds.variables:
+            ds[name].attrs = _plain(ds[name].attrs)
+        for key, kind in encoded.items():
+            scope, _, name = str(key).partition(":")
+            target = attrs if scope == "" else ds[scope].attrs
+            if name in target:
+                target[name] = _decode_attr(kind, target[name])
+    except (ValueError, TypeError, KeyError, AttributeError) as exc:
+        raise FileFormatError(
+            f"{path}: damaged global attribute {_ENCODED!r} ({' '.join(str(exc).split())}); "
+            "expected the JSON object ctdkit.write_netcdf writes (scope:name -> kind)"
+        ) from None
     ds.attrs = attrs
     for name in ds.variables:
         ds[name].encoding = {}
@@ -252,6 +388,8 @@ def _read_argo(
     qc: ArgoQC,
 ) -> xr.Dataset:
     nprof = ds.sizes["N_PROF"]
+    if nprof == 0:
+        raise FileFormatError(f"{path}: Argo file with no profile (N_PROF = 0); expected >= 1")
     lats = (
         np.asarray(ds["LATITUDE"].values, dtype=float)
         if "LATITUDE" in ds
