@@ -12,6 +12,7 @@ import xarray as xr
 from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, find_column, resolve_mapping, sanitize_name, unique_name
 from ctdkit.io._finish import finish_cast
+from ctdkit.limits import check_limit
 
 __all__ = ["ALIASES", "columns_to_cast"]
 
@@ -89,6 +90,7 @@ def columns_to_cast(
     every other numeric column is kept under its sanitized name.
     """
     columns = list(table)
+    check_limit("max_columns", len(columns), f"{path}: columns")
     mapping = map_columns(columns, variables, path, standard_names=standard_names)
     if "temperature" not in mapping:
         raise FileFormatError(
