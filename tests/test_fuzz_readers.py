@@ -17,6 +17,7 @@ format, 60 by default); a long run::
 from __future__ import annotations
 
 import os
+import struct
 import warnings
 from functools import cache
 from pathlib import Path
@@ -142,3 +143,107 @@ def test_damaged_gzip_is_a_file_format_error(tmp_path):
     p.write_bytes(b"\x1f\x8b\x08\x00" + bytes(range(64)))  # raised zlib.error before
     with pytest.raises(ctdkit.FileFormatError, match="cast.cnv.gz: damaged compressed file"):
         ctdkit.read(p)
+
+
+# --------------------------------------------------------------------------- netCDF (issue #19)
+
+#: netCDF sources: netCDF-3 Argo profiles, a netCDF-4 glider file, and (built at run
+#: time) the ctdkit CF netCDF-4 of a real cast, with its ``ctdkit_encoded_attrs``.
+NETCDF = ["argo/D4901079_007.nc", "argo/D4902337_219.nc", "glider/voto_nrt.nc", "ctdkit"]
+NC_FUZZ = settings(FUZZ, max_examples=max(1, EXAMPLES // 2))
+
+
+@cache
+def _netcdf_source(shared: Path, rel: str) -> bytes:
+    if rel != "ctdkit":
+        return (shared / rel).read_bytes()
+    import tempfile
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CtdkitWarning)
+        ds = ctdkit.despike(ctdkit.read(shared / "ctd" / "SBE19plus.cnv"), max_dz=None)
+    ds.attrs.update(flag=True, nothing=None, extra={"a": [1, 2]})
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "cast.nc"
+        ctdkit.write_netcdf(ds, out)
+        return out.read_bytes()
+
+
+def _nc3_dimension_lengths(raw: bytes) -> list[int]:
+    """Byte offsets of the dimension lengths in a classic (netCDF-3) header."""
+    if raw[:3] != b"CDF" or raw[3] not in (1, 2):
+        return []
+    tag, n = struct.unpack(">II", raw[8:16])
+    pos, offsets = 16, []
+    if tag != 0x0A:
+        return []
+    for _ in range(n):
+        (length,) = struct.unpack(">I", raw[pos : pos + 4])
+        pos += 4 + (length + 3) // 4 * 4
+        offsets.append(pos)
+        pos += 4
+    return offsets
+
+
+@st.composite
+def netcdf_mutations(draw, raw: bytes) -> bytes:
+    """A truncation, byte flips (header or anywhere), a netCDF-3 dimension or record count."""
+    b = bytearray(raw)
+    dims = _nc3_dimension_lengths(raw)
+    op = draw(st.sampled_from(["cut", "flip", "header", "dimension" if dims else "cut"]))
+    if op == "cut":
+        return raw[: draw(st.integers(0, len(raw) - 1))]
+    if op == "dimension":
+        at = draw(st.sampled_from([4, *dims]))  # offset 4: the number of records
+        old = struct.unpack(">I", raw[at : at + 4])[0]
+        new = draw(st.sampled_from([0, 1, old + 1, max(old - 1, 0), 2**31 - 1, 200_000_000]))
+        b[at : at + 4] = struct.pack(">I", new)
+        return bytes(b)
+    top = min(len(b), 4096) if op == "header" else len(b)
+    for _ in range(draw(st.integers(1, 16))):
+        b[draw(st.integers(0, top - 1))] = draw(st.integers(0, 255))
+    return bytes(b)
+
+
+@NC_FUZZ
+@given(data=st.data())
+def test_mutated_netcdf_gives_a_cast_or_a_file_format_error(shared_data, tmp_path, data):
+    rel = data.draw(st.sampled_from(NETCDF), label="source")
+    mutated = data.draw(netcdf_mutations(_netcdf_source(shared_data, rel)), label="mutation")
+    path = tmp_path / "mutated.nc"
+    path.write_bytes(mutated)
+    _read_must_not_crash(path)
+
+
+ATTRIBUTE_MUTATIONS = st.sampled_from(
+    [
+        ("global", "ctdkit_encoded_attrs", "{not json"),
+        ("global", "ctdkit_encoded_attrs", '["a", "list"]'),
+        ("global", "ctdkit_encoded_attrs", '{"temperature:units": "json"}'),
+        ("global", "ctdkit_encoded_attrs", '{"nosuch:x": "bool"}'),
+        ("global", "ctdkit_encoded_attrs", '{":flag": "timestamp"}'),
+        ("global", "ctdkit_format", "ctdkit-cf-0"),
+        ("temperature", "units", "K"),
+        ("temperature", "valid_min", 1e30),
+        ("depth", "units", "furlongs"),
+        ("qc_flag", "flag_values", "1 2 3"),
+        ("qc_flag", "flag_masks", -1),
+    ]
+)
+
+
+@NC_FUZZ
+@given(mutation=ATTRIBUTE_MUTATIONS, drop=st.booleans())
+def test_ctdkit_netcdf_with_mutated_attributes(shared_data, tmp_path, mutation, drop):
+    import netCDF4
+
+    path = tmp_path / "attrs.nc"
+    path.write_bytes(_netcdf_source(shared_data, "ctdkit"))
+    scope, name, value = mutation
+    with netCDF4.Dataset(path, "a") as nc:
+        target = nc if scope == "global" else nc.variables[scope]
+        if drop and name in target.ncattrs():
+            target.delncattr(name)
+        else:
+            target.setncattr(name, value)
+    _read_must_not_crash(path)
