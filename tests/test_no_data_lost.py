@@ -125,3 +125,31 @@ def test_one_failed_fit_in_a_dataset_stack_is_reported_by_cast(shared_data):
     assert "no thermocline" in fit.message[1]
     with pytest.raises(ctdkit.CtdkitError, match="no thermocline"):
         ctdkit.fit_thermocline(ctdkit.stack_casts(casts), model="tanh", errors="raise")
+
+
+def test_failed_overwrite_keeps_every_sample_of_the_old_file(shared_data, tmp_path, monkeypatch):
+    """Issue #19: a write that fails half-way leaves the old file whole (atomic rename)."""
+    path = tmp_path / "cast.nc"
+    raw = ctdkit.read(shared_data / "ctd" / "SBE19plus.cnv")
+    ctdkit.write_netcdf(raw, path)
+
+    def half(self, target, *args, **kwargs):
+        with open(target, "wb") as f:  # a netCDF cut off half-way, then the disk fills up
+            f.write(path.read_bytes()[:1000])
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", half)
+    with pytest.raises(ctdkit.exceptions.WriteError, match="disk full.*the old file is kept"):
+        ctdkit.write_netcdf(_qc_all(raw), path, overwrite=True)
+    monkeypatch.undo()
+    xr.testing.assert_identical(ctdkit.read(path), raw)
+    assert [p.name for p in tmp_path.iterdir()] == ["cast.nc"]
+
+
+def test_cli_convert_round_trip_loses_nothing(shared_data, tmp_path):
+    from ctdkit.cli import main
+
+    for rel in ("ctd/ctd.cnv.gz", "argo/D4902337_219.nc"):
+        out = tmp_path / (rel.replace("/", "_") + ".nc")
+        assert main(["convert", str(shared_data / rel), str(out)]) == 0
+        xr.testing.assert_identical(ctdkit.read(out), ctdkit.read(shared_data / rel))
