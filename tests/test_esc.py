@@ -562,7 +562,8 @@ def test_cli_replay_mission_noise_default_bottom(cli, shared_data, tmp_path):
     [
         ((), "no input"),
         (("x.cnv", "--profile", "gaussian"), "not both"),
-        (("--profile", "gaussian", "--omega", "0"), "omega"),
+        # (--omega 0 is a usage error, exit 2, since #19: tests/test_safety.py)
+        (("--profile", "gaussian", "--z-top", "20", "--z-bottom", "10"), "deeper than z_top"),
     ],
 )
 def test_cli_replay_errors(cli, args, match):

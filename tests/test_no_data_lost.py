@@ -3,6 +3,8 @@ QC only adds flags; one failed cast of a batch leaves the others intact and says
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -152,4 +154,9 @@ def test_cli_convert_round_trip_loses_nothing(shared_data, tmp_path):
     for rel in ("ctd/ctd.cnv.gz", "argo/D4902337_219.nc"):
         out = tmp_path / (rel.replace("/", "_") + ".nc")
         assert main(["convert", str(shared_data / rel), str(out)]) == 0
-        xr.testing.assert_identical(ctdkit.read(out), ctdkit.read(shared_data / rel))
+        back, ds = ctdkit.read(out), ctdkit.read(shared_data / rel)
+        stamp = r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ"  # the time of each read differs
+        assert re.sub(stamp, "", back.attrs.pop("history")) == re.sub(
+            stamp, "", ds.attrs.pop("history")
+        )
+        xr.testing.assert_identical(back, ds)

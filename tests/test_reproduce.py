@@ -174,7 +174,7 @@ def test_errors(run_cli, tmp_path):
     proc = run_cli("reproduce", "--only", "chapter9")
     assert proc.returncode == 2 and "invalid choice" in proc.stderr
     proc = run_cli("reproduce", "--out", tmp_path, "--only", "chapter5", "--realisations", "0")
-    assert proc.returncode == 1 and "--realisations must be >= 1" in proc.stderr
+    assert proc.returncode == 2 and "--realisations: expected an integer >= 1" in proc.stderr
 
 
 def test_plot_figure_needs_panels():

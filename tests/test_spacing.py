@@ -225,7 +225,9 @@ def test_cli_text_and_plot(run_cli, tmp_path):
 
 def test_cli_errors(run_cli):
     res = run_cli("spacing", "--realisations", "0")
-    assert res.returncode == 1 and "--realisations must be >= 1; found 0" in res.stderr
+    assert (
+        res.returncode == 2 and "--realisations: expected an integer >= 1; found '0'" in res.stderr
+    )
     res = run_cli("spacing", "--profile", "time-varying")
     assert res.returncode == 1 and "time-varying field has no single T(z)" in res.stderr
 

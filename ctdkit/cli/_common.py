@@ -259,6 +259,7 @@ def check_replay(args: argparse.Namespace, config: Any) -> None:
     check_limit(
         "max_replay_steps", steps, f"--duration {args.duration:.10g} / dt {config.dt:g}: steps"
     )
+    check_limit("max_depth_m", config.z_bottom, "z_bottom [m]")
     start = getattr(args, "start_depth", None)
     if start is not None and not config.z_top <= start <= config.z_bottom:
         raise ValueError(
