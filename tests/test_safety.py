@@ -601,3 +601,23 @@ def test_unsafe_and_limit_errors_are_ctdkit_errors():
         assert str(WriteError(errno.ENOSPC, "cannot write x: disk full")) == (
             "cannot write x: disk full"
         )
+
+
+CF_TAMPERING = {
+    "time units": (("time", "units", "furlongs since never"), "cannot be decoded with its CF"),
+    "calendar": (("time", "calendar", "martian"), "cannot be decoded with its CF"),
+    "scale_factor": (("temperature", "scale_factor", "abc"), "cannot be decoded with its CF"),
+    "valid_range": (("temperature", "valid_range", "abc"), "'temperature': valid_min/valid_max"),
+    "valid_min": (("temperature", "valid_min", "abc"), "'temperature': valid_min/valid_max"),
+}
+
+
+@pytest.mark.parametrize("case", list(CF_TAMPERING))
+def test_glider_netcdf_with_bad_cf_attributes_names_the_file(shared_data, tmp_path, case):
+    (var, name, value), msg = CF_TAMPERING[case]
+    path = tmp_path / "glider.nc"
+    path.write_bytes((shared_data / "glider" / "voto_nrt.nc").read_bytes())
+    with netCDF4.Dataset(path, "a") as nc:
+        nc.variables[var].setncattr(name, value)
+    with pytest.raises(FileFormatError, match=f"glider.nc: .*{re.escape(msg)}"):
+        ctdkit.read(path)

@@ -15,6 +15,7 @@ import xarray as xr
 from ctdkit._files import write_atomic
 from ctdkit._validation import check_choice
 from ctdkit.exceptions import (
+    CtdkitError,
     FileFormatError,
     InsufficientDataWarning,
     LimitExceededError,
@@ -76,6 +77,14 @@ def _open(path: PathLike) -> xr.Dataset:
         _check_declared_size(nc, len(raw), path)
         store = xr.backends.NetCDF4DataStore(nc)
         return xr.open_dataset(store).load()
+    except CtdkitError:
+        raise
+    except (ValueError, TypeError) as exc:  # CF decoding: time units, calendar, scale_factor
+        raise FileFormatError(
+            f"{path}: a variable cannot be decoded with its CF attributes (xarray: "
+            f"{' '.join(str(exc).split())}); expected CF units, calendar and numeric "
+            "scale_factor/add_offset/_FillValue"
+        ) from None
     except (OSError, RuntimeError, IndexError) as exc:
         raise FileFormatError(
             f"{path}: damaged or truncated netCDF: its data cannot be read (the netCDF "
@@ -545,14 +554,22 @@ def _mask_valid_range(values: np.ndarray, attrs: Mapping[str, Any]) -> int:
     if values.dtype.kind != "f":
         return 0
     lo, hi = attrs.get("valid_min"), attrs.get("valid_max")
-    if "valid_range" in attrs:
-        lo, hi = np.ravel(attrs["valid_range"])[:2]
+    try:
+        if "valid_range" in attrs:
+            lo, hi = np.ravel(attrs["valid_range"])[:2]
+        lo, hi = (None if v is None else float(v) for v in (lo, hi))
+    except (ValueError, TypeError):
+        raise ValueError(
+            "valid_min/valid_max/valid_range must be numbers (valid_range two of them); "
+            "found "
+            + "/".join(str(attrs.get(k)) for k in ("valid_min", "valid_max", "valid_range"))
+        ) from None
     bad = np.zeros(values.shape, dtype=bool)
     with np.errstate(invalid="ignore"):
         if lo is not None:
-            bad |= values < float(lo)
+            bad |= values < lo
         if hi is not None:
-            bad |= values > float(hi)
+            bad |= values > hi
     values[bad] = np.nan
     return int(bad.sum())
 
@@ -579,7 +596,10 @@ def _read_trajectory(
     var_attrs = {k: dict(v.attrs) for k, v in one_d.items() if k in table}
     masked = []
     for k, values in table.items():
-        n = _mask_valid_range(values, var_attrs[k])
+        try:
+            n = _mask_valid_range(values, var_attrs[k])
+        except ValueError as exc:
+            raise FileFormatError(f"{path}: variable {k!r}: {exc}") from None
         if n:
             masked.append(f"{k}: {n}")
 
