@@ -173,6 +173,8 @@ _REASONS = {
 def _reason(exc: BaseException, folder: Path) -> tuple[int, str]:
     """(errno, what happened) of a failed write, in words."""
     code = getattr(exc, "errno", None)
+    if code == errno.ENOENT and folder.is_dir():  # e.g. /proc: a folder taking no new files
+        return code, f"folder {folder} does not take new files ({exc.strerror})"  # type: ignore[attr-defined]
     if isinstance(code, int) and code in _REASONS:
         return code, _REASONS[code].format(folder=folder)
     if not folder.is_dir():
