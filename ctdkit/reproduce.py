@@ -1770,11 +1770,11 @@ def reproduce(
     if out_path is not None:
         import json
 
-        (out_path / "results.json").write_text(
-            json.dumps(_jsonable(result.to_dict()), indent=2, ensure_ascii=False) + "\n",
-            encoding="utf-8",
-        )
-        (out_path / "REPORT.md").write_text(report_markdown(result), encoding="utf-8")
+        from ctdkit._files import write_text_atomic  # atomic: never a half-written report
+
+        text = json.dumps(_jsonable(result.to_dict()), indent=2, ensure_ascii=False) + "\n"
+        write_text_atomic(out_path / "results.json", text, overwrite=True)
+        write_text_atomic(out_path / "REPORT.md", report_markdown(result), overwrite=True)
     return result
 
 
