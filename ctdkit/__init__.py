@@ -139,10 +139,14 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
             "CtdkitWarning",
             "FileFormatError",
             "ProfileSchemaError",
+            "LimitExceededError",
+            "OutputExistsError",
+            "UnsafeFileError",
+            "WriteError",
         ),
     },
     "Submodules": {
-        "ctdkit": ("datasets", "gradient", "lake", "ocean", "qc", "sensors", "thesis"),
+        "ctdkit": ("datasets", "gradient", "lake", "limits", "ocean", "qc", "sensors", "thesis"),
     },
 }
 
