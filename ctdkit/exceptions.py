@@ -11,6 +11,7 @@ __all__ = [
     "CtdkitError",
     "CtdkitWarning",
     "FileFormatError",
+    "FileHeaderWarning",
     "FitWarning",
     "ImplausibleValueWarning",
     "InsufficientDataWarning",
@@ -54,3 +55,7 @@ class FitWarning(CtdkitWarning):
 
 class ThresholdWarning(CtdkitWarning):
     """QC thresholds do not suit the data's sampling (e.g. thesis thresholds on binned casts)."""
+
+
+class FileHeaderWarning(CtdkitWarning):
+    """A file header breaks its format's rules in a way ctdkit can repair (named in the message)."""

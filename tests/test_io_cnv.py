@@ -137,8 +137,11 @@ def test_cnv_depth_channel_is_never_called_pressure(shared_data):
     assert ds["pressure"].values[0] == pytest.approx(1.480)
     assert ds["depth"].values[0] == pytest.approx(1.468)
     assert "depth from pressure" not in ds.attrs["history"]
-    # 'Oct 15 1903' (2-digit-year bug in SeaSoft) is kept as written, not guessed
-    assert ds.attrs["start_time"] == "1903-10-15T11:38:38Z"
+    # 'Oct 15 1903' (2-digit-year bug in SeaSoft) is kept as written, not guessed;
+    # an unlabelled '# start_time' with no NMEA/System UTC line is the instrument's
+    # clock, of unknown time zone: no 'Z'
+    assert ds.attrs["start_time"] == "1903-10-15T11:38:38"
+    assert ds.attrs["start_time_source"].startswith("instrument clock")
     assert str(ds["time"].values[0]).startswith("1903-10-15T11:40:47")  # + timeS = 129 s
     # '** Latitude:  N44 41.056' user line
     assert ds.attrs["latitude"] == pytest.approx(44 + 41.056 / 60)

@@ -3,15 +3,16 @@
 from __future__ import annotations
 
 import re
+import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ctdkit.exceptions import FileFormatError
+from ctdkit.exceptions import FileFormatError, FileHeaderWarning
 from ctdkit.io._common import (
     PathLike,
     parse_table,
@@ -20,8 +21,9 @@ from ctdkit.io._common import (
     unique_name,
 )
 from ctdkit.io._finish import finish_cast
+from ctdkit.io.positions import parse_lat_lon
 
-__all__ = ["Channel", "classify_channel", "parse_cnv", "read_cnv"]
+__all__ = ["Channel", "classify_channel", "local_time_text", "parse_cnv", "read_cnv"]
 
 #: IPTS-68 to ITS-90: T90 = T68 / 1.00024 (Saunders 1990).
 T68_FACTOR = 1.00024
@@ -38,7 +40,7 @@ class Channel:
     Attributes
     ----------
     index : int
-        Column number.
+        Column number as declared by the ``# name N`` line.
     short, long, unit : str
         Sea-Bird short name, long name and unit (text in brackets).
     kind : str or None
@@ -49,6 +51,9 @@ class Channel:
         Multiply by this to get canonical units.
     note : str
         Conversion applied (for ``history``), '' if none.
+    column : int
+        Position of the column in the data table: the order of the ``# name``
+        lines (equal to ``index`` in a well-formed header); -1 until placed.
     """
 
     index: int
@@ -59,9 +64,12 @@ class Channel:
     secondary: bool = False
     factor: float = 1.0
     note: str = ""
+    column: int = -1
 
 
 _NAME_RE = re.compile(r"^#\s*name\s+(\d+)\s*=\s*([^:]*?)\s*(?::\s*(.*))?$")
+# Fathom writes its channels only as user lines: '** # name 0 = pressure Pressure [dbar]'.
+_USER_NAME_RE = re.compile(r"^\*\*\s*#\s*name\s+(\d+)\s*=\s*(\S+)\s*(.*)$")
 
 
 def classify_channel(index: int, short: str, long: str) -> Channel:
@@ -127,26 +135,14 @@ def classify_channel(index: int, short: str, long: str) -> Channel:
     return Channel(index, s, long.strip(), unit, kind, secondary, factor, note)
 
 
-def _parse_lat_lon(text: str, positive: str, negative: str) -> float | None:
-    """'39 16.23 N', 'N44 41.056', 'w63 38.633', '-44.5' -> decimal degrees."""
-    t = text.strip().upper()
-    hemi = re.findall(r"[NSEW]", t)
-    nums = re.findall(r"[-+]?\d+(?:\.\d+)?", t)
-    if not nums or len(nums) > 3 or (hemi and hemi[0] not in positive + negative):
-        return None
-    parts = [float(x) for x in nums]
-    value = abs(parts[0]) + sum(p / 60**k for k, p in enumerate(parts[1:], start=1))
-    if parts[0] < 0 or (hemi and hemi[0] in negative):
-        value = -value
-    return value
-
-
 _DATE_FORMATS = ("%b %d %Y %H:%M:%S", "%b %d %Y %H:%M", "%d/%m/%Y %H:%M", "%d/%m/%Y %H:%M:%S")
 
 
 def _parse_time(text: str) -> pd.Timestamp | None:
     t = re.sub(r"\[.*?\]", "", text).strip()
     t = " ".join(t.split())
+    # SeaSoft 4.x wrote years after 1999 as 1900 + n: 'May 10 107 16:11:52' is 2007.
+    t = re.sub(r"^(\w{3} \d{1,2}) (1\d\d) ", lambda m: f"{m[1]} {1900 + int(m[2])} ", t)
     for fmt in _DATE_FORMATS:
         try:
             stamp = pd.to_datetime(t, format=fmt)
@@ -171,13 +167,19 @@ class _Header:
     latitude: float | None = None
     longitude: float | None = None
     start_time: pd.Timestamp | None = None
+    start_time_source: str = ""
+    start_time_utc: bool = False
+    clock: pd.Timestamp | None = None  # '# start_time': origin of timeS/timeJ channels
     end_line: int = 0
 
 
 def _parse_header(lines: list[str], path: PathLike) -> _Header:
     h = _Header()
     user_positional: list[str] = []
-    nmea_time = system_time = None
+    user_channels: list[Channel] = []
+    nquan: int | None = None
+    nmea_time = system_time = upload_time = None
+    header_label = ""
     for i, raw in enumerate(lines):
         line = raw.rstrip("\r\n")
         if line.strip() == "*END*":
@@ -206,15 +208,23 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
                     h.attrs["interval_unit"] = m.group(1)
             except ValueError:
                 pass
+        elif line.startswith("# nquan"):
+            nquan = int(_value(line)) if _value(line).isdigit() else None
         elif line.startswith("# start_time"):
             value = _value(line)
             h.attrs["start_time_header"] = value
-            h.start_time = _parse_time(value)
+            h.clock = _parse_time(value)
+            label = re.search(r"\[([^\]]*)\]", value)
+            header_label = label.group(1).lower() if label else ""
         elif line.startswith("# bad_flag"):
             try:
                 h.bad_flag = float(_value(line))
             except ValueError:
                 pass
+        elif _USER_NAME_RE.match(line):
+            m = _USER_NAME_RE.match(line)
+            assert m is not None
+            user_channels.append(classify_channel(int(m.group(1)), m.group(2), m.group(3)))
         elif line.startswith("**"):
             body = line[2:].strip()
             key, sep, value = body.partition(":")
@@ -223,11 +233,11 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
                 v = value.strip()
                 if k.startswith("lat"):
                     h.latitude = (
-                        h.latitude if h.latitude is not None else _parse_lat_lon(v, "N", "S")
+                        h.latitude if h.latitude is not None else parse_lat_lon(v, "N", "S")
                     )
                 elif k.startswith("lon"):
                     h.longitude = (
-                        h.longitude if h.longitude is not None else _parse_lat_lon(v, "E", "W")
+                        h.longitude if h.longitude is not None else parse_lat_lon(v, "E", "W")
                     )
                 h.attrs.setdefault(k, v)
             elif body:
@@ -235,15 +245,17 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
         elif line.startswith("*"):
             body = line[1:].strip()
             if body.startswith("NMEA Latitude"):
-                h.latitude = _parse_lat_lon(_value(body), "N", "S")
+                h.latitude = parse_lat_lon(_value(body), "N", "S")
             elif body.startswith("NMEA Longitude"):
-                h.longitude = _parse_lat_lon(_value(body), "E", "W")
+                h.longitude = parse_lat_lon(_value(body), "E", "W")
             elif body.startswith("NMEA UTC"):
                 nmea_time = _parse_time(_value(body))
                 h.attrs["nmea_utc"] = _value(body).strip()
             elif body.startswith("System UTC"):
                 system_time = _parse_time(_value(body))
                 h.attrs["system_utc"] = _value(body).strip()
+            elif body.lower().startswith("system upload time"):
+                upload_time = _parse_time(_value(body))
             elif body.startswith("Sea-Bird") and "instrument" not in h.attrs:
                 h.attrs["instrument"] = " ".join(body.replace("Data File:", "").split())
     else:
@@ -256,12 +268,73 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
         # Positional '** 04 06.34 N' lines (no key): take one latitude and one longitude.
         for body in user_positional:
             if h.latitude is None and re.fullmatch(r"\d{1,2}\s+\d{1,2}(\.\d+)?\s*[NS]", body):
-                h.latitude = _parse_lat_lon(body, "N", "S")
+                h.latitude = parse_lat_lon(body, "N", "S")
             elif h.longitude is None and re.fullmatch(r"\d{1,3}\s+\d{1,2}(\.\d+)?\s*[EW]", body):
-                h.longitude = _parse_lat_lon(body, "E", "W")
-    if h.start_time is None:
-        h.start_time = nmea_time or system_time
+                h.longitude = parse_lat_lon(body, "E", "W")
+    if not h.channels and user_channels:
+        h.channels = user_channels
+        h.attrs["channels_from"] = "'** # name' user header lines (no '# name' lines)"
+    h.channels = _place_channels(h.channels, nquan, path)
+    _choose_start_time(h, nmea_time, system_time, upload_time, header_label)
     return h
+
+
+def _place_channels(channels: list[Channel], nquan: int | None, path: PathLike) -> list[Channel]:
+    """Columns in the order of the ``# name`` lines; warn when the indices are not 0…n-1.
+
+    A header whose indices skip a number, repeat one or start at 1 still
+    describes its columns in order (the data table has one column per line),
+    so the order of the lines, never the declared number, places each column.
+    """
+    declared = [c.index for c in channels]
+    if declared != list(range(len(channels))):
+        repeats = sorted({i for i in declared if declared.count(i) > 1})
+        what = f"repeated {repeats}" if repeats else "not 0…n-1"
+        warnings.warn(
+            f"{path}: '# name' indices are {what} ({declared[:8]}"
+            f"{' …' if len(declared) > 8 else ''}); columns follow the order of the "
+            f"{len(channels)} '# name' lines",
+            FileHeaderWarning,
+            stacklevel=4,
+        )
+    if nquan is not None and channels and nquan != len(channels):
+        warnings.warn(
+            f"{path}: '# nquan = {nquan}' but {len(channels)} '# name' lines; "
+            "columns follow the '# name' lines",
+            FileHeaderWarning,
+            stacklevel=4,
+        )
+    return [replace(c, column=k) for k, c in enumerate(channels)]
+
+
+def _choose_start_time(
+    h: _Header,
+    nmea: pd.Timestamp | None,
+    system: pd.Timestamp | None,
+    upload: pd.Timestamp | None,
+    header_label: str,
+) -> None:
+    """``start_time``: NMEA UTC, else System UTC, else the instrument's clock, else the upload.
+
+    Only the first two are UTC; a ``# start_time`` labelled ``[NMEA time …]``
+    or ``[System UTC …]`` is that clock (at the first scan) and replaces its
+    header line.  The others are clocks of unknown
+    time zone (instrument or PC), kept without a ``Z``.
+    """
+    if h.clock is not None and "nmea" in header_label:
+        nmea = h.clock  # that clock at the first scan ('first data scan') or the header
+    if h.clock is not None and "system utc" in header_label:
+        system = h.clock
+    choices = (
+        (nmea, "NMEA UTC", True),
+        (system, "System UTC", True),
+        (h.clock, "instrument clock ('# start_time'; time zone not stated)", False),
+        (upload, "System UpLoad Time (PC clock; time zone not stated)", False),
+    )
+    for stamp, source, utc in choices:
+        if stamp is not None:
+            h.start_time, h.start_time_source, h.start_time_utc = stamp, source, utc
+            return
 
 
 def read_cnv(
@@ -358,7 +431,7 @@ def parse_cnv(
         bad = np.isclose(table, h.bad_flag, rtol=1e-6, atol=0.0)
         for c in h.channels:
             if c.kind != "flag":
-                table[bad[:, c.index], c.index] = np.nan
+                table[bad[:, c.column], c.column] = np.nan
     return _to_cast(h, table, path=path, variables=variables, latitude=latitude)
 
 
@@ -385,22 +458,22 @@ def _to_cast(
                 f"{path}: variables={{{canonical!r}: {column!r}}}: no channel {column!r}; "
                 f"channels found: {names_all}"
             )
-        forced[c.index] = canonical
+        forced[c.column] = canonical
     assigned: dict[int, str] = dict(forced)
     taken = set(forced.values())
     for c in channels:
-        if c.index in assigned or c.kind is None:
+        if c.column in assigned or c.kind is None:
             continue
         name = f"{c.kind}_2" if c.secondary else c.kind
         if name not in taken:
-            assigned[c.index] = name
+            assigned[c.column] = name
             taken.add(name)
     history: list[str] = []
     data: dict[str, np.ndarray] = {}
     var_attrs: dict[str, dict[str, Any]] = {}
     for c in channels:
-        values = table[:, c.index]
-        name = assigned.get(c.index)
+        values = table[:, c.column]
+        name = assigned.get(c.column)
         if name is not None and name.split("_")[0] == (c.kind or ""):
             if c.factor != 1.0:
                 values = values * c.factor
@@ -431,8 +504,8 @@ def _to_cast(
     time = None
     if "time" in data:
         tcol = data.pop("time")
-        tchan = next(c for c in channels if assigned.get(c.index) == "time")
-        time = _channel_time(tchan.short, tcol, h.start_time)
+        tchan = next(c for c in channels if assigned.get(c.column) == "time")
+        time = _channel_time(tchan.short, tcol, h.clock or h.start_time)
         key = unique_name(sanitize_name(tchan.short), set(data))
         data[key] = tcol
         var_attrs[key] = var_attrs.pop("time")
@@ -447,20 +520,36 @@ def _to_cast(
     lat = latitude if latitude is not None else h.latitude
     if latitude is not None and h.latitude is not None and latitude != h.latitude:
         history.append(f"latitude {latitude} given by the caller (header says {h.latitude})")
+    if h.start_time_source:
+        attrs["start_time_source"] = h.start_time_source
     canon = ("temperature", "depth", "pressure", "conductivity", "salinity")
-    return finish_cast(
+    ds = finish_cast(
         {k: data.pop(k) for k in canon if k in data},
         extra=data,
         var_attrs=var_attrs,
         time=time,
         latitude=lat,
         longitude=h.longitude,
-        start_time=h.start_time,
+        start_time=h.start_time if h.start_time_utc else None,
         instrument=h.attrs.get("instrument", "Sea-Bird CTD"),
         source_file=path,
         attrs=attrs,
         history=[f"read_cnv: {len(table)} scans, {len(channels)} channels", *history],
     )
+    if h.start_time is not None and not h.start_time_utc:
+        ds.attrs["start_time"] = local_time_text(h.start_time)
+    return ds
+
+
+def local_time_text(stamp: pd.Timestamp) -> str:
+    """ISO 8601 text of a clock whose time zone is not known: no ``Z``, no offset.
+
+    Examples
+    --------
+    >>> local_time_text(pd.Timestamp("2021-06-24 06:58:37"))
+    '2021-06-24T06:58:37'
+    """
+    return pd.Timestamp(stamp).strftime("%Y-%m-%dT%H:%M:%S")
 
 
 def _channel_time(short: str, values: np.ndarray, start: pd.Timestamp | None) -> np.ndarray | None:

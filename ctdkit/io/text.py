@@ -14,7 +14,7 @@ from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, parse_table, read_text, sanitize_name
 from ctdkit.io._finish import finish_cast
 from ctdkit.io.columns import columns_to_cast
-from ctdkit.io.seabird import _parse_lat_lon
+from ctdkit.io.positions import parse_lat_lon
 from ctdkit.profile import add_history, validate_profile
 from ctdkit.variables import CAST_DIM, DEPTH_DIM, cf_attrs
 
@@ -129,11 +129,11 @@ def _key_values(lines: list[str]) -> dict[str, Any]:
         k = sanitize_name(key.strip()).lower()
         v = value.strip()
         if k.startswith("lat"):
-            lat = _parse_lat_lon(v, "N", "S")
+            lat = parse_lat_lon(v, "N", "S")
             if lat is not None:
                 meta["latitude"] = -lat if "(s)" in key.lower() else lat
         elif k.startswith("lon"):
-            lon = _parse_lat_lon(v, "E", "W")
+            lon = parse_lat_lon(v, "E", "W")
             if lon is not None:
                 meta["longitude"] = -lon if "(w)" in key.lower() else lon
         else:
@@ -346,8 +346,8 @@ def read_edf(path: PathLike) -> xr.Dataset:
     if "time" in cols and not pd.isna(launch):
         time = launch.to_datetime64() + (cols["time"] * 1e9).astype("timedelta64[ns]")
     extra = {("elapsed_time" if k == "time" else k): v for k, v in cols.items()}
-    lat = _parse_lat_lon(meta.pop("latitude", ""), "N", "S")
-    lon = _parse_lat_lon(meta.pop("longitude", ""), "E", "W")
+    lat = parse_lat_lon(meta.pop("latitude", ""), "N", "S")
+    lon = parse_lat_lon(meta.pop("longitude", ""), "E", "W")
     ds = finish_cast(
         core,
         extra=extra,
