@@ -1,8 +1,23 @@
-"""Load time of the largest cast file: ctdkit.read vs python-ctd's from_cnv.
+"""Read the whole zoo with ctdkit and with each peer: median of repeats, ratios.
 
-Run: python benchmarks/bench_io.py [path/to/CTD-spiked-unfiltered.cnv.bz2]
+Peers (``pip install ctdkit[bench]``): python-ctd (``ctd.from_cnv``),
+seabirdscientific (``read_cnv_file(software="seasoft")``) and pycnv.  A peer
+"reads" a file when it raises nothing and returns one row per data line.
+
+Run: python benchmarks/bench_io.py [--repeat N] [ZOO_DIR]
+
+Prints one line per file (ctdkit time, each peer's time or its failure, ratio
+peer/ctdkit) and a summary; the docs' benchmark page quotes the summary.
 """
 
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import locale
+import logging
+import statistics
 import sys
 import time
 import warnings
@@ -13,36 +28,100 @@ sys.path.insert(0, str(ROOT))  # benchmark this checkout
 
 import ctdkit  # noqa: E402
 
-DEFAULT = ROOT.parent / "shared" / "data" / "ctd" / "CTD-spiked-unfiltered.cnv.bz2"
+DEFAULT = ROOT.parent / "shared" / "data" / "zoo"
 
 
-def best_of(fn, repeat=3):
-    times = []
+def _ctd(path: Path) -> int:
+    import ctd
+
+    return len(ctd.from_cnv(path))
+
+
+def _sbs(path: Path) -> int:
+    from seabirdscientific.instrument_data import read_cnv_file
+
+    return int(read_cnv_file(path, software="seasoft").sizes["scan"])
+
+
+def _pycnv(path: Path) -> int:
+    import pycnv
+
+    # pycnv restores locale.getlocale() after a failed date parse, which fails under
+    # C.UTF-8 ("unsupported locale setting"; see zoo/peer_reads.tsv): run it under C.
+    saved = locale.setlocale(locale.LC_ALL)
+    locale.setlocale(locale.LC_ALL, "C")
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):  # it prints "Computing date"
+            c = pycnv.pycnv(str(path), verbosity=0)
+    finally:
+        locale.setlocale(locale.LC_ALL, saved)
+    return len(next(iter(c.data.values()))) if c.data else 0
+
+
+PEERS = {"python-ctd": _ctd, "seabirdscientific": _sbs, "pycnv": _pycnv}
+
+
+def data_lines(path: Path) -> int:
+    """Non-blank lines after ``*END*`` (the row count a correct reader returns)."""
+    lines = path.read_bytes().decode("latin-1").splitlines()
+    end = next((i for i, line in enumerate(lines) if line.strip() == "*END*"), None)
+    return 0 if end is None else sum(1 for line in lines[end + 1 :] if line.strip())
+
+
+def median_time(fn, repeat: int):
+    times, out = [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
-    return min(times), out
+    return statistics.median(times), out
 
 
 def main() -> None:
-    path = Path(sys.argv[1]) if len(sys.argv) > 1 else DEFAULT
-    if not path.exists():
-        path = Path("/work/shared/data/ctd/CTD-spiked-unfiltered.cnv.bz2")
-    t_ours, ds = best_of(lambda: ctdkit.read(path))
-    n = ds.sizes["sample"]
-    print(f"file: {path.name} ({path.stat().st_size / 1e6:.1f} MB compressed)")
-    print(f"ctdkit.read:      {t_ours:6.2f} s  ({n} scans x {len(ds.data_vars)} variables)")
-    try:
-        import ctd
-    except ImportError:
-        print("python-ctd not installed: pip install ctd")
-        return
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        t_ctd, df = best_of(lambda: ctd.from_cnv(path))
-    print(f"ctd.from_cnv:     {t_ctd:6.2f} s  ({df.shape[0]} scans x {df.shape[1]} columns)")
-    print(f"ratio:            {t_ctd / t_ours:6.2f} x")
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("zoo", nargs="?", type=Path, default=DEFAULT)
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    logging.disable(logging.CRITICAL)
+    warnings.simplefilter("ignore")
+    files = sorted(p for p in args.zoo.rglob("*") if p.suffix.lower() in (".cnv", ".pcnv", ".ros"))
+    wins = {p: [0, 0] for p in PEERS}  # peer -> [files it reads, files where ctdkit is faster]
+    total = {p: [0.0, 0.0] for p in PEERS}  # peer -> [ctdkit s, peer s] on files it reads
+    print(f"{'file':58s} {'ctdkit':>8s} " + " ".join(f"{p:>18s}" for p in PEERS))
+    for path in files:
+        expected = data_lines(path)
+        try:
+            t_ours, ds = median_time(lambda: ctdkit.read(path), args.repeat)
+            ours = f"{t_ours * 1e3:7.1f}ms"
+        except ctdkit.FileFormatError:
+            t_ours, ours = None, "refused"
+        cells = []
+        for name, fn in PEERS.items():
+            try:
+                t, rows = median_time(lambda: fn(path), args.repeat)
+            except Exception as exc:  # a peer's failure is a result, not a crash
+                cells.append(f"{'error ' + type(exc).__name__[:11]:>18s}")
+                continue
+            if rows != expected:
+                cells.append(f"{f'{rows}/{expected} rows':>18s}")
+                continue
+            wins[name][0] += 1
+            if t_ours is None:
+                cells.append(f"{t * 1e3:7.1f}ms (ours ✗)")
+                continue
+            wins[name][1] += t_ours < t
+            total[name][0] += t_ours
+            total[name][1] += t
+            cells.append(f"{t * 1e3:7.1f}ms {t / t_ours:5.1f}×")
+        print(f"{str(path.relative_to(args.zoo)):58s} {ours:>8s} " + " ".join(cells))
+    print()
+    for name, (n, faster) in wins.items():
+        ours, theirs = total[name]
+        ratio = theirs / ours if ours else float("nan")
+        print(
+            f"{name:18s} reads {n:2d} files; ctdkit faster on {faster}/{n}; "
+            f"total {theirs:.3f} s vs ctdkit {ours:.3f} s ({ratio:.1f}×)"
+        )
 
 
 if __name__ == "__main__":

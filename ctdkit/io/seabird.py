@@ -68,8 +68,21 @@ class Channel:
 
 
 _NAME_RE = re.compile(r"^#\s*name\s+(\d+)\s*=\s*([^:]*?)\s*(?::\s*(.*))?$")
-# Fathom writes its channels only as user lines: '** # name 0 = pressure Pressure [dbar]'.
-_USER_NAME_RE = re.compile(r"^\*\*\s*#\s*name\s+(\d+)\s*=\s*(\S+)\s*(.*)$")
+# Fathom (Sea-Bird's newer software) lists its columns as XML in '#' lines instead.
+_XML_RE = re.compile(r"<(Column|Name|Units|Type|BadFlag)\b([^>]*)>([^<]*)")
+#: Bad-flag value SeaSoft and Fathom write when the header does not say (-9.990e-29).
+DEFAULT_BAD_FLAG = -9.990e-29
+
+
+def _fathom_channel(fields: dict[str, str]) -> Channel:
+    """A channel from a Fathom ``<Column>`` element (Name, Units, Type)."""
+    name, unit, kind = fields.get("Name", ""), fields.get("Units", ""), fields.get("Type", "")
+    if kind.upper().startswith(("ITS", "IPTS")):
+        unit = f"{kind}, {unit}"
+    elif kind:
+        name = f"{name}, {kind}"
+    long = f"{name} [{unit}]" if unit else name
+    return classify_channel(int(fields["Number"]), fields["ID"], long)
 
 
 def classify_channel(index: int, short: str, long: str) -> Channel:
@@ -153,6 +166,13 @@ def _parse_time(text: str) -> pd.Timestamp | None:
     return None
 
 
+def _float_or_none(text: str) -> float | None:
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
 def _value(line: str) -> str:
     """Text after the first ``=`` of a header line ('' when there is none)."""
     return line.partition("=")[2].strip()
@@ -176,7 +196,8 @@ class _Header:
 def _parse_header(lines: list[str], path: PathLike) -> _Header:
     h = _Header()
     user_positional: list[str] = []
-    user_channels: list[Channel] = []
+    xml_channels: list[Channel] = []
+    xml_column: dict[str, str] = {}
     nquan: int | None = None
     nmea_time = system_time = upload_time = None
     header_label = ""
@@ -221,10 +242,18 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
                 h.bad_flag = float(_value(line))
             except ValueError:
                 pass
-        elif _USER_NAME_RE.match(line):
-            m = _USER_NAME_RE.match(line)
-            assert m is not None
-            user_channels.append(classify_channel(int(m.group(1)), m.group(2), m.group(3)))
+        elif re.match(r"#\s*<", line):
+            for tag, args, text in _XML_RE.findall(line):
+                if tag == "Column":
+                    xml_column = dict(re.findall(r"(\w+)='([^']*)'", args))
+                elif tag == "BadFlag" and h.bad_flag is None:
+                    h.bad_flag = _float_or_none(text)
+                elif xml_column:
+                    xml_column[tag] = text.strip()
+            if "</Column>" in line and {"Number", "ID"} <= set(xml_column):
+                if xml_column["Number"].isdigit():
+                    xml_channels.append(_fathom_channel(xml_column))
+                xml_column = {}
         elif line.startswith("**"):
             body = line[2:].strip()
             key, sep, value = body.partition(":")
@@ -271,9 +300,9 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
                 h.latitude = parse_lat_lon(body, "N", "S")
             elif h.longitude is None and re.fullmatch(r"\d{1,3}\s+\d{1,2}(\.\d+)?\s*[EW]", body):
                 h.longitude = parse_lat_lon(body, "E", "W")
-    if not h.channels and user_channels:
-        h.channels = user_channels
-        h.attrs["channels_from"] = "'** # name' user header lines (no '# name' lines)"
+    if not h.channels and xml_channels:
+        h.channels = xml_channels
+        h.attrs["channels_from"] = "Fathom <Columns> header (no '# name' lines)"
     h.channels = _place_channels(h.channels, nquan, path)
     _choose_start_time(h, nmea_time, system_time, upload_time, header_label)
     return h
@@ -427,11 +456,12 @@ def parse_cnv(
             "truncated file? expected complete fixed-width lines"
         )
     table = parse_table(data_lines, numbers, ncols, path=path, fixed_width=11)
-    if h.bad_flag is not None:
-        bad = np.isclose(table, h.bad_flag, rtol=1e-6, atol=0.0)
-        for c in h.channels:
-            if c.kind != "flag":
-                table[bad[:, c.column], c.column] = np.nan
+    # the header's bad_flag, else SeaSoft's default (never a measured value)
+    flag = h.bad_flag if h.bad_flag is not None else DEFAULT_BAD_FLAG
+    bad = np.isclose(table, flag, rtol=1e-6, atol=0.0)
+    for c in h.channels:
+        if c.kind != "flag":
+            table[bad[:, c.column], c.column] = np.nan
     return _to_cast(h, table, path=path, variables=variables, latitude=latitude)
 
 
