@@ -289,3 +289,60 @@ def test_cnv_unknown_mapping_lists_channels(shared_data):
         ctdkit.FileFormatError, match=r"no channel 'tX'; channels found: \['scan', 'timeS', 'pr'"
     ):
         _read(shared_data / "ctd" / "ctd.cnv.gz", variables={"temperature": "tX"})
+
+
+_MUTATION_DATA = (
+    "     1.000    20.0048     3.1000     7.5000\n     2.000    19.0046     3.2000     7.4000\n"
+)
+
+
+@pytest.mark.parametrize(
+    "indices, what",
+    [
+        ((0, 1, 3, 4), "not 0…n-1"),  # a skipped index (issue 15: used to crash)
+        ((0, 1, 1, 2), r"repeated \[1\]"),  # a repeated index (issue 19: dropped a channel)
+        ((1, 2, 3, 4), "not 0…n-1"),  # 1-based (gapctd writes these)
+        ((3, 2, 1, 0), "not 0…n-1"),  # out of order
+    ],
+)
+def test_cnv_name_indices_by_rule_never_shift_a_channel(tmp_path, indices, what):
+    names = [
+        "prDM: Pressure, Digiquartz [db]",
+        "t090C: Temperature [ITS-90, deg C]",
+        "c0S/m: Conductivity [S/m]",
+        "sbeox0ML/L: Oxygen, SBE 43 [ml/l]",
+    ]
+    header = "".join(f"# name {i} = {n}\n" for i, n in zip(indices, names))
+    p = tmp_path / "mutated.cnv"
+    p.write_text(f"# nquan = 4\n{header}*END*\n{_MUTATION_DATA}")
+    with pytest.warns(ctdkit.exceptions.FileHeaderWarning, match=what):
+        ds = _read(p, latitude=45.0)
+    # every channel kept, each under its own name with its own values and attributes
+    assert ds["pressure"].values.tolist() == [1.0, 2.0]
+    assert ds["temperature"].values.tolist() == [20.0048, 19.0046]
+    assert ds["conductivity"].values.tolist() == [3.1, 3.2]
+    assert ds["sbeox0ML_L"].values.tolist() == [7.5, 7.4]
+    assert ds["sbeox0ML_L"].attrs["sbe_long_name"].startswith("Oxygen")
+    assert ds["pressure"].attrs["sbe_name"] == "prDM"
+
+
+def test_cnv_more_columns_than_names_is_refused_by_line(tmp_path):
+    p = tmp_path / "short_header.cnv"
+    p.write_text(
+        "# name 0 = prDM: Pressure [db]\n# name 1 = t090C: Temperature [ITS-90, deg C]\n"
+        f"# name 2 = c0S/m: Conductivity [S/m]\n*END*\n{_MUTATION_DATA}"
+    )
+    with pytest.raises(
+        ctdkit.FileFormatError, match=r"short_header.cnv: line 5: found 4 fields, expected 3"
+    ):
+        _read(p, latitude=45.0)
+
+
+def test_cnv_without_bad_flag_line_masks_the_seasoft_default(tmp_path):
+    p = tmp_path / "nobadflag.cnv"
+    p.write_text(
+        "# name 0 = prDM: Pressure [db]\n# name 1 = t090C: Temperature [ITS-90, deg C]\n*END*\n"
+        "      1.000    20.0048\n      2.000 -9.990e-29\n"
+    )
+    ds = _read(p, latitude=45.0)
+    assert ds["temperature"].values[0] == 20.0048 and np.isnan(ds["temperature"].values[1])

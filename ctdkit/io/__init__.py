@@ -10,6 +10,7 @@ the CF netCDF that :func:`read` reads back without loss.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from typing import Literal
 
@@ -17,14 +18,17 @@ import xarray as xr
 
 from ctdkit._validation import check_choice
 from ctdkit.io._common import PathLike, check_text, open_bytes
+from ctdkit.io.bottle import parse_btl, read_btl
 from ctdkit.io.netcdf import read_netcdf, write_netcdf
 from ctdkit.io.seabird import parse_cnv, read_cnv
-from ctdkit.io.text import parse_csv, read_csv, read_edf, read_wtr
+from ctdkit.io.text import parse_castaway, parse_csv, read_castaway, read_csv, read_edf, read_wtr
 
 __all__ = [
     "FORMATS",
     "detect_format",
     "read",
+    "read_btl",
+    "read_castaway",
     "read_cnv",
     "read_csv",
     "read_edf",
@@ -33,9 +37,9 @@ __all__ = [
     "write_netcdf",
 ]
 
-Format = Literal["cnv", "netcdf", "csv", "wtr", "edf"]
+Format = Literal["cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl"]
 #: Formats :func:`read` knows (its ``format=`` choices).
-FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf")
+FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl")
 
 
 def detect_format(path: PathLike) -> str:
@@ -64,8 +68,12 @@ def _detect(raw: bytes, name: str, path: PathLike) -> str:
     head = raw[:20000].decode("latin-1")
     ext = name.lower().rsplit(".", 1)[-1] if "." in name else ""
     first = next((line for line in head.splitlines() if line.strip()), "")
+    if ext == "btl" or re.search(r"^\s*Bottle\s+Date\b", head, flags=re.MULTILINE):
+        return "btl"
     if "# name 0 =" in head or "*END*" in head or first.startswith(("* Sea-Bird", "*END*")):
         return "cnv"
+    if first.startswith("% Device") or (first.startswith("% ") and "% Cast time" in head):
+        return "castaway"
     if first.lstrip().startswith("// MK21") or ext == "edf":
         return "edf"
     if first.split("\t")[0].strip().lower() == "datetime" and "wtr_" in first.lower():
@@ -139,4 +147,8 @@ def read(
         text = raw.decode("latin-1")
     if fmt == "cnv":
         return parse_cnv(text, path=path, variables=variables, latitude=latitude)
+    if fmt == "btl":
+        return parse_btl(text, path=path, variables=variables, latitude=latitude)
+    if fmt == "castaway":
+        return parse_castaway(text, path=path, variables=variables, latitude=latitude)
     return parse_csv(text, path=path, variables=variables, latitude=latitude)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from typing import Any
 
@@ -13,7 +14,7 @@ from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, find_column, resolve_mapping, sanitize_name, unique_name
 from ctdkit.io._finish import finish_cast
 
-__all__ = ["ALIASES", "columns_to_cast"]
+__all__ = ["ALIASES", "columns_to_cast", "unit_factor"]
 
 #: Recognised column names (compared lower-case, units in brackets removed), in priority order.
 ALIASES: Mapping[str, tuple[str, ...]] = {
@@ -46,6 +47,38 @@ _STANDARD_NAMES = {
     "latitude": "latitude",
     "longitude": "longitude",
 }
+
+
+#: Unit written in a column name -> (factor to the canonical unit, canonical name it applies to).
+_UNITS: tuple[tuple[str, float, str], ...] = (
+    (r"micro\s*siemens\s*per\s*centimet|[uµμ]s/cm", 1e-4, "conductivity"),
+    (r"milli\s*siemens\s*per\s*centimet|ms/cm", 0.1, "conductivity"),
+    (r"\bpsi\b", 0.6894757, "pressure"),
+    (r"\bbar\b", 10.0, "pressure"),
+    (r"\bkpa\b", 0.1, "pressure"),
+    (r"\b(ft|feet)\b", 0.3048, "depth"),
+    (r"\bcm\b", 0.01, "depth"),
+)
+
+
+def unit_factor(canonical: str, column: str, unit: str = "") -> tuple[float, str]:
+    """Factor to the canonical unit from the unit written in a column name or units row.
+
+    Returns ``(1.0, '')`` when the unit is canonical or not recognised (the
+    column name, with its unit, is kept in ``source_name``).
+
+    Examples
+    --------
+    >>> unit_factor("conductivity", "Conductivity (MicroSiemens per Centimeter)")[0]
+    0.0001
+    >>> unit_factor("pressure", "Pressure (Decibar)")
+    (1.0, '')
+    """
+    text = f"{column} {unit}".lower()
+    for pattern, factor, name in _UNITS:
+        if name == canonical and re.search(pattern, text):
+            return factor, f"{canonical}: {column!r} × {factor:g} to canonical units"
+    return 1.0, ""
 
 
 def map_columns(
@@ -107,6 +140,11 @@ def columns_to_cast(
     for name in ("temperature", "depth", "pressure", "conductivity", "salinity"):
         if name in mapping:
             core[name] = _numeric(table[mapping[name]], mapping[name], path)
+            unit = str((var_attrs or {}).get(mapping[name], {}).get("source_units", ""))
+            factor, note = unit_factor(name, mapping[name], unit)
+            if factor != 1.0:
+                core[name] = core[name] * factor
+                history.append(note)
     time = None
     if "time" in mapping:
         if np.issubdtype(np.asarray(table[mapping["time"]]).dtype, np.number):

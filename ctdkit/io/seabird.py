@@ -23,7 +23,15 @@ from ctdkit.io._common import (
 from ctdkit.io._finish import finish_cast
 from ctdkit.io.positions import parse_lat_lon
 
-__all__ = ["Channel", "classify_channel", "local_time_text", "parse_cnv", "read_cnv"]
+__all__ = [
+    "Channel",
+    "Header",
+    "classify_channel",
+    "local_time_text",
+    "parse_cnv",
+    "parse_header",
+    "read_cnv",
+]
 
 #: IPTS-68 to ITS-90: T90 = T68 / 1.00024 (Saunders 1990).
 T68_FACTOR = 1.00024
@@ -179,7 +187,9 @@ def _value(line: str) -> str:
 
 
 @dataclass
-class _Header:
+class Header:
+    """What :func:`parse_header` reads from a Sea-Bird header (``.cnv``, ``.btl``, ``.ros``)."""
+
     channels: list[Channel] = field(default_factory=list)
     attrs: dict[str, Any] = field(default_factory=dict)
     spans: dict[int, tuple[float, float]] = field(default_factory=dict)
@@ -193,8 +203,9 @@ class _Header:
     end_line: int = 0
 
 
-def _parse_header(lines: list[str], path: PathLike) -> _Header:
-    h = _Header()
+def parse_header(lines: list[str], path: PathLike) -> Header:
+    """Read a Sea-Bird header (up to ``*END*``): channels, position, times, bad flag."""
+    h = Header()
     user_positional: list[str] = []
     xml_channels: list[Channel] = []
     xml_column: dict[str, str] = {}
@@ -337,7 +348,7 @@ def _place_channels(channels: list[Channel], nquan: int | None, path: PathLike) 
 
 
 def _choose_start_time(
-    h: _Header,
+    h: Header,
     nmea: pd.Timestamp | None,
     system: pd.Timestamp | None,
     upload: pd.Timestamp | None,
@@ -436,7 +447,7 @@ def parse_cnv(
 ) -> xr.Dataset:
     """Parse the text of a ``.cnv`` file (see :func:`read_cnv`)."""
     lines = text.splitlines()
-    h = _parse_header(lines, path)
+    h = parse_header(lines, path)
     if not h.channels:
         raise FileFormatError(
             f"{path}: header has no '# name N = ...' channel lines; expected a Sea-Bird .cnv"
@@ -466,7 +477,7 @@ def parse_cnv(
 
 
 def _to_cast(
-    h: _Header,
+    h: Header,
     table: np.ndarray,
     *,
     path: PathLike,

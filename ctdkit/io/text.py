@@ -18,7 +18,7 @@ from ctdkit.io.positions import parse_lat_lon
 from ctdkit.profile import add_history, validate_profile
 from ctdkit.variables import CAST_DIM, DEPTH_DIM, cf_attrs
 
-__all__ = ["parse_csv", "read_csv", "read_edf", "read_wtr"]
+__all__ = ["parse_castaway", "parse_csv", "read_castaway", "read_csv", "read_edf", "read_wtr"]
 
 _NA = ("", "NA", "NaN", "nan", "NULL", "null", "-", "--")
 _SEPARATORS = (",", "\t", ";", None)
@@ -364,3 +364,91 @@ def read_edf(path: PathLike) -> xr.Dataset:
 
     flagged = stuck_value(ds)
     return flagged if flagged["qc_flag"].values.any() else ds
+
+
+def read_castaway(
+    path: PathLike,
+    *,
+    variables: Mapping[str, str] | None = None,
+    latitude: float | None = None,
+) -> xr.Dataset:
+    r"""Read a SonTek CastAway-CTD CSV export (``% key,value`` header) as one raw cast.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file (plain or compressed).
+    variables : mapping, optional
+        Canonical name -> column name, overriding the automatic mapping.
+    latitude : float, optional
+        Latitude [°N] for pressure -> depth (overrides the file's).
+
+    Returns
+    -------
+    xarray.Dataset
+        One raw cast: ``pressure`` [dbar], ``depth`` [m], ``temperature``
+        [°C], ``conductivity`` [S/m] (the file's µS/cm × 1e-4), ``salinity``;
+        ``start_time`` from ``% Cast time (UTC)``, position from
+        ``% Start latitude/longitude`` (absent when the cast had no GPS fix).
+
+    Raises
+    ------
+    FileFormatError
+        No ``% `` header, no table, or the errors of :func:`read_csv`.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "cast.csv"
+    >>> _ = p.write_text(
+    ...     "% Device,10G100412\n% Cast time (UTC),2011-11-06 20:38:24\n"
+    ...     "% Start latitude,43.08\n% Start longitude,-70.93\n%\n"
+    ...     "Pressure (Decibar),Temperature (Celsius),"
+    ...     "Conductivity (MicroSiemens per Centimeter)\n0.5,12.0,30000\n1.0,11.5,30100\n"
+    ... )
+    >>> ds = read_castaway(p)
+    >>> ds.attrs["start_time"], ds["conductivity"].values.tolist()
+    ('2011-11-06T20:38:24Z', [3.0, 3.01])
+    """
+    text, _ = read_text(path)
+    return parse_castaway(text, path=path, variables=variables, latitude=latitude)
+
+
+def parse_castaway(
+    text: str,
+    *,
+    path: PathLike = "<castaway>",
+    variables: Mapping[str, str] | None = None,
+    latitude: float | None = None,
+) -> xr.Dataset:
+    """Parse the text of a CastAway CSV export (see :func:`read_castaway`)."""
+    lines = text.splitlines()
+    meta: dict[str, str] = {}
+    first = next((i for i, line in enumerate(lines) if not line.startswith("%")), len(lines))
+    for line in lines[:first]:
+        key, _, value = line[1:].partition(",")
+        if key.strip() and value.strip():  # '% End latitude,' (no fix): absent, never ''
+            meta[sanitize_name(key.strip()).lower()] = value.strip()
+    if not meta:
+        raise FileFormatError(
+            f"{path}: line 1: expected a CastAway '% key,value' header; found {lines[:1]!r}"
+        )
+    lat = parse_lat_lon(meta.get("start_latitude", ""), "N", "S")
+    lon = parse_lat_lon(meta.get("start_longitude", ""), "E", "W")
+    stamp = meta.pop("cast_time_utc", "")
+    cols, _, _ = _table("\n".join(lines[first:]), path)
+    ds = columns_to_cast(
+        cols,
+        path=path,
+        variables=variables,
+        latitude=latitude if latitude is not None else lat,
+        attrs={"castaway_" + k: v for k, v in meta.items()},
+        instrument=f"SonTek CastAway-CTD {meta.get('device', '')}".strip(),
+        reader="read_castaway",
+    )
+    if lon is not None:
+        ds.attrs["longitude"] = lon
+    if stamp:
+        ds.attrs["start_time"] = pd.Timestamp(stamp).strftime("%Y-%m-%dT%H:%M:%SZ")
+        ds.attrs["start_time_source"] = "% Cast time (UTC)"
+    return ds
