@@ -48,6 +48,17 @@ def add_input(p: argparse.ArgumentParser, *, builtin: bool = True, required: boo
     )
     p.add_argument("--latitude", type=float, metavar="DEG", help="latitude for pressure→depth [°N]")
     p.add_argument("--cast", type=int, metavar="N", help="cast number for files with several casts")
+    add_format(p)
+
+
+def add_format(p: argparse.ArgumentParser) -> None:
+    """Add ``--format`` (force a reader; FILE ``-`` is standard input)."""
+    p.add_argument(
+        "--format",
+        metavar="NAME",
+        help="force the reader instead of detecting it: cnv, btl, castaway, csv, netcdf, wtr, "
+        "edf or slocum (ctdkit.io.FORMATS); FILE '-' reads standard input",
+    )
 
 
 def parse_var_map(items: list[str]) -> dict[str, str]:
@@ -71,12 +82,14 @@ def load_input(args: argparse.Namespace) -> xr.Dataset:
 
         ds = datasets.load(profile)
     elif args.file:
-        from ctdkit.io import read
+        from ctdkit.io import read, read_stdin
 
-        ds = read(
+        reader = read_stdin if args.file == "-" else read
+        ds = reader(
             args.file,
             variables=parse_var_map(args.var) or None,
             latitude=args.latitude,
+            format=getattr(args, "format", None),
         )
     else:
         raise ValueError("no input: give FILE or --profile NAME")

@@ -16,7 +16,9 @@ def register(sub: Any) -> None:
         description="Read FILE and write it as CF netCDF to OUT.",
     )
     add_input(p, builtin=False)
-    p.add_argument("out", metavar="OUT.nc", help="netCDF file to write")
+    p.add_argument(
+        "out", metavar="OUT.nc", help="netCDF file to write ('-': netCDF bytes to standard output)"
+    )
     add_common(p)
     p.set_defaults(func=run)
 
@@ -26,9 +28,37 @@ def run(args: argparse.Namespace) -> int:
     from ctdkit.io import write_netcdf
 
     ds = load_input(args)
+    if args.out == "-":
+        return _to_stdout(ds)
     write_netcdf(ds, args.out)
     if args.json:
         emit_json({"out": args.out, "samples": int(ds["temperature"].size)})
     else:
         print(f"wrote {args.out} ({int(ds['temperature'].size)} samples)")
+    return 0
+
+
+def _to_stdout(ds: Any) -> int:
+    """Write the netCDF bytes to standard output; refuse a terminal."""
+    import shutil
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    from ctdkit.io import write_netcdf
+
+    if sys.stdout.isatty():
+        print(
+            "ctdkit convert: error: OUT '-' writes binary netCDF to standard output, "
+            "which is a terminal; redirect it (> cast.nc) or pipe it",
+            file=sys.stderr,
+        )
+        return 1
+    with tempfile.TemporaryDirectory(prefix="ctdkit-stdout-") as tmp:
+        spool = Path(tmp) / "out.nc"
+        write_netcdf(ds, spool)
+        sys.stdout.flush()
+        with spool.open("rb") as src:
+            shutil.copyfileobj(src, sys.stdout.buffer)
+        sys.stdout.buffer.flush()
     return 0

@@ -12,11 +12,13 @@ from __future__ import annotations
 
 import re
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Literal
 
 import xarray as xr
 
 from ctdkit._validation import check_choice
+from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, check_text, open_bytes
 from ctdkit.io.bottle import parse_btl, read_btl
 from ctdkit.io.netcdf import read_netcdf, write_netcdf
@@ -27,6 +29,7 @@ __all__ = [
     "FORMATS",
     "detect_format",
     "read",
+    "read_stdin",
     "read_btl",
     "read_castaway",
     "read_cnv",
@@ -152,3 +155,35 @@ def read(
     if fmt == "castaway":
         return parse_castaway(text, path=path, variables=variables, latitude=latitude)
     return parse_csv(text, path=path, variables=variables, latitude=latitude)
+
+
+def read_stdin(
+    path: PathLike = "-",
+    *,
+    variables: Mapping[str, str] | None = None,
+    latitude: float | None = None,
+    format: Format | None = None,
+) -> xr.Dataset:
+    """Read a cast file from standard input (the CLI's FILE ``-``); see :func:`read`.
+
+    The bytes are spooled to a temporary file (netCDF and compressed input
+    need random access), read with :func:`read` and the temporary file removed;
+    ``source_file`` is ``'-'`` (standard input).
+    """
+    import shutil
+    import sys
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="ctdkit-stdin-") as tmp:
+        spool = Path(tmp) / "stdin"
+        with spool.open("wb") as out:
+            shutil.copyfileobj(sys.stdin.buffer, out)
+        if spool.stat().st_size == 0:
+            raise FileFormatError("-: standard input is empty; expected a cast file")
+        try:
+            ds = read(spool, variables=variables, latitude=latitude, format=format)
+        except FileFormatError as exc:  # name standard input, not the spool file
+            raise FileFormatError(str(exc).replace(str(spool), str(path))) from None
+        ds.load()
+    ds.attrs["source_file"] = str(path)
+    return ds
