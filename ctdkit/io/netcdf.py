@@ -6,6 +6,7 @@ import json
 import warnings
 from collections.abc import Mapping
 from datetime import datetime
+from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
@@ -193,10 +194,159 @@ def write_netcdf(ds: xr.Dataset, path: PathLike) -> None:
     for name in list(out.variables):
         out[name].attrs = encode(str(name), out[name].attrs)
     out.attrs = encode("", out.attrs)
+    cf_encode(out, encoded)
     out.attrs["ctdkit_format"] = FORMAT_MARKER
     if encoded:
         out.attrs[_ENCODED] = json.dumps(encoded)
     out.to_netcdf(path, engine="netcdf4")
+
+
+#: Sea-Bird / instrument unit text -> UDUNITS (the original is kept for the round trip).
+CF_UNITS = {
+    "deg c": "degree_Celsius",
+    "degc": "degree_Celsius",
+    "celsius": "degree_Celsius",
+    "psu": "1",
+    "pss-78": "1",
+    "% saturation": "percent",
+    "%": "percent",
+    "db": "dbar",
+    "decibar": "dbar",
+    "decibars": "dbar",
+    "seconds": "s",
+    "meter": "m",
+    "meters": "m",
+    "ntu": "1",
+    "fnu": "1",
+}
+#: Global attributes CF and ACDD ask for, filled when the Dataset has none.
+_CF_GLOBALS = ("Conventions", "title", "source", "references")
+_CF_ADDED = "ctdkit_cf_added"
+
+
+def cf_units(text: str) -> str | None:
+    """A UDUNITS spelling of ``text`` ('ITS-90, deg C' -> 'degree_Celsius'), or None.
+
+    The part after the last comma is the unit in Sea-Bird long names
+    ('Chen-Millero, m/s'); it is checked with ``cf_units`` when installed.
+
+    Examples
+    --------
+    >>> cf_units("ITS-90, deg C"), cf_units("sigma-t, kg/m^3"), cf_units("PSU")
+    ('degree_Celsius', 'kg/m^3', '1')
+    """
+    unit = str(text).rsplit(",", 1)[-1].strip()
+    unit = CF_UNITS.get(unit.lower(), unit)
+    try:
+        import cf_units as _cfu
+    except ImportError:  # pragma: no cover - cf_units comes with compliance-checker
+        return unit if unit else None
+    try:
+        _cfu.Unit(unit)
+    except ValueError:
+        return None
+    return unit
+
+
+def _stash(attrs: dict[str, Any], key: str, name: str, encoded: dict[str, str]) -> None:
+    """Move ``attrs[key]`` to ``ctdkit_<key>``; reading moves it back."""
+    attrs[f"ctdkit_{key}"] = attrs.pop(key)
+    encoded[f"{name}:ctdkit_{key}"] = f"rename:{key}"
+
+
+def _add(attrs: dict[str, Any], key: str, value: Any, name: str, encoded: dict[str, str]) -> None:
+    """Set a CF attribute the Dataset lacks; reading drops it again."""
+    attrs[key] = value
+    encoded[f"{name}:{key}"] = "cf_added"
+
+
+def _flags_consistent(dtype: np.dtype, attrs: Mapping[str, Any]) -> bool:
+    """CF 3.5: flag_values of the variable's type, one per flag_meanings word."""
+    values = np.atleast_1d(attrs["flag_values"])
+    meanings = str(attrs.get("flag_meanings", "")).split()
+    return values.dtype == dtype and (not meanings or len(meanings) == values.size)
+
+
+def cf_encode(out: xr.Dataset, encoded: dict[str, str]) -> None:
+    """Make ``out`` pass CF-1.8 checks without losing what :func:`read_netcdf` restores.
+
+    By rule, for every variable: a unit text UDUNITS cannot read is stored as
+    ``ctdkit_units`` (with a UDUNITS spelling in ``units`` when there is one);
+    ``status_flag`` variables carry no units; flag attributes that contradict
+    their variable (another dtype, another count of meanings) and
+    ``ancillary_variables`` naming absent variables are stashed; a variable
+    without ``long_name``/``standard_name`` gets a ``long_name`` (its source
+    name); latitude/longitude get their standard names; int64 is written as
+    int32 (CF-1.8 has no 64-bit integers) when the values fit, else float64,
+    and restored on reading; times are float64 nanoseconds (exact for spans up
+    to 104 days; seconds beyond) since their first whole second.  Missing
+    global ``title``/``source``/``references``/``Conventions`` are filled.
+    Everything added is listed in ``ctdkit_encoded_attrs`` /
+    ``ctdkit_cf_added`` so that :func:`read_netcdf`
+    returns the Dataset that was written.
+    """
+    for name in list(out.variables):
+        var = out[name]
+        attrs = dict(var.attrs)
+        unit = attrs.get("units")
+        is_flag = "status_flag" in str(attrs.get("standard_name", ""))
+        if isinstance(unit, str) and unit:
+            valid = None if is_flag else cf_units(unit)
+            if valid != unit:
+                _stash(attrs, "units", str(name), encoded)
+                if valid is not None:
+                    _add(attrs, "units", valid, str(name), encoded)
+        if "flag_values" in attrs and not _flags_consistent(var.dtype, attrs):
+            values = np.atleast_1d(attrs["flag_values"])
+            for key in ("flag_values", "flag_meanings", "flag_masks"):
+                if key in attrs:
+                    _stash(attrs, key, str(name), encoded)
+            meanings = str(attrs.get("ctdkit_flag_meanings", "")).split()
+            if len(meanings) == values.size and var.dtype.kind in "iuf":  # only the dtype differs
+                _add(attrs, "flag_values", values.astype(var.dtype), str(name), encoded)
+                _add(attrs, "flag_meanings", " ".join(meanings), str(name), encoded)
+        ancillary = attrs.get("ancillary_variables")
+        if isinstance(ancillary, str) and any(a not in out.variables for a in ancillary.split()):
+            _stash(attrs, "ancillary_variables", str(name), encoded)
+        if attrs.get("standard_name") == "time" and " since " not in str(attrs.get("units", "")):
+            if not np.issubdtype(var.dtype, np.datetime64):  # elapsed seconds called 'time'
+                _stash(attrs, "standard_name", str(name), encoded)
+        if not attrs.get("long_name") and not attrs.get("standard_name"):
+            label = attrs.get("source_name") or attrs.get("sbe_long_name") or str(name)
+            _add(attrs, "long_name", str(label), str(name), encoded)
+        if name in ("latitude", "longitude") and not attrs.get("standard_name"):
+            _add(attrs, "standard_name", str(name), str(name), encoded)
+        if var.dtype == np.int64:
+            values = var.values
+            fits = values.size == 0 or (
+                np.iinfo(np.int32).min < values.min() and values.max() <= np.iinfo(np.int32).max
+            )
+            var.encoding["dtype"] = "int32" if fits else "float64"
+            _add(attrs, "ctdkit_dtype", "int64", str(name), encoded)
+        if np.issubdtype(var.dtype, np.datetime64):
+            good = var.values[~np.isnat(var.values)].astype("datetime64[ns]")
+            epoch = good.min().astype("datetime64[s]") if good.size else np.datetime64(0, "s")
+            span = int((good.max() - epoch).astype(np.int64)) if good.size else 0
+            # integer ns offsets below 2**53 (104 days) are exact in float64
+            step = "nanoseconds" if span < 2**53 else "seconds"
+            var.encoding.update(units=f"{step} since {epoch}", dtype="float64", calendar="standard")
+        var.attrs = attrs
+    defaults = {
+        "title": f"{out.attrs.get('instrument', 'CTD')} cast"
+        + (
+            f" from {Path(str(out.attrs['source_file'])).name}"
+            if "source_file" in out.attrs
+            else ""
+        ),
+        "source": str(out.attrs.get("instrument", "CTD measurements")),
+        "references": "ctdkit data model: https://ctdkit.readthedocs.io",
+        "Conventions": "CF-1.8",
+    }
+    added = [k for k in _CF_GLOBALS if not out.attrs.get(k)]
+    for k in added:
+        out.attrs[k] = defaults[k]
+    if added:
+        out.attrs[_CF_ADDED] = json.dumps(added)
 
 
 def _plain(attrs: Mapping[str, Any]) -> dict[str, Any]:
@@ -206,13 +356,24 @@ def _plain(attrs: Mapping[str, Any]) -> dict[str, Any]:
 
 def _decode_ctdkit(ds: xr.Dataset) -> xr.Dataset:
     encoded = json.loads(ds.attrs.get(_ENCODED, "{}"))
-    attrs = {k: v for k, v in _plain(ds.attrs).items() if k not in ("ctdkit_format", _ENCODED)}
+    added = json.loads(ds.attrs.get(_CF_ADDED, "[]"))
+    internal = ("ctdkit_format", _ENCODED, _CF_ADDED, *added)
+    attrs = {k: v for k, v in _plain(ds.attrs).items() if k not in internal}
     for name in ds.variables:
         ds[name].attrs = _plain(ds[name].attrs)
-    for key, kind in encoded.items():
+    # first drop what cf_encode added (restoring int64), then undo its renames
+    for key in sorted(encoded, key=lambda k: encoded[k] != "cf_added"):
+        kind = encoded[key]
         scope, _, name = key.partition(":")
         target = attrs if scope == "" else ds[scope].attrs
-        if name in target:
+        if kind == "cf_added":
+            if name == "ctdkit_dtype" and name in target:
+                ds[scope] = ds[scope].astype(str(target[name]))
+                target = ds[scope].attrs
+            target.pop(name, None)
+        elif kind.startswith("rename:") and name in target:  # stashed by cf_encode
+            target[kind.partition(":")[2]] = target.pop(name)
+        elif name in target:
             target[name] = _decode_attr(kind, target[name])
     ds.attrs = attrs
     for name in ds.variables:
