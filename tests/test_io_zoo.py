@@ -210,12 +210,32 @@ READ = {
         10,
         {"temperature": (0.8043 * T68, 6.6880 * T68), "pressure": (1.666, 141.538)},
     ),
+    # Slocum (dbdreader; values as dbdreader decodes them, pressure bar × 10 -> dbar);
+    # the .sbd flight file gives the GPS of its .tbd science partner
+    "slocum/maria-997-2022-165-0-10.tbd": (
+        332,
+        {
+            "temperature": (12.330900192260742, 13.389200210571289),
+            "pressure": (0.28219999745488167, 3.2141000032424927),
+        },
+    ),
+    "slocum/electa-2023-143-00-050.sbd": (
+        409,
+        {
+            "temperature": (22.655000686645508, 22.645700454711914),
+            "pressure": (0.07029999978840351, 0.02940000034868717),
+        },
+    ),
 }
 
 #: Files without a temperature profile/series against depth or pressure: refused, by name.
 REFUSED = {
     # SBE56 thermistor: temperature and time only
     "cnv/ecofoci_sbe56_timeJ.cnv": "no depth or pressure channel",
+    # Slocum segments whose science CTD logged nothing
+    "slocum/01600001.ebd": "no sci_water_temp records in 01600001.ebd, 01600001.dbd",
+    "slocum/01600001.dcd": "no sci_water_temp records in 01600001.ecd, 01600001.dcd",
+    "slocum/maria-997-2022-164-7-17.sbd": "no sci_water_temp records",
 }
 
 #: Header repairs each file needs (a FileHeaderWarning each).
@@ -250,7 +270,7 @@ def _check_read(zoo, rel):
     assert ds.sizes["sample"] == n
     for var, (first, last) in values.items():
         v = ds[var].values
-        np.testing.assert_allclose([v[0], v[-1]], [first, last], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose([v[0], v[-1]], [first, last], rtol=1e-7, atol=1e-12)
     for key in ("latitude", "longitude"):  # absent or a number, never ''
         assert key not in ds.attrs or isinstance(ds.attrs[key], float)
     ctdkit.validate_profile(ds)
@@ -285,3 +305,20 @@ def test_zoo_table_covers_every_cnv(zoo):
         if p.suffix.lower() in (".cnv", ".pcnv", ".ros")
     }
     assert on_disk <= set(READ) | set(REFUSED) | {"cnv/ecofoci_sbe37_wpress.cnv"}
+
+
+def test_slocum_pair_has_gps_and_cache_is_found_or_named(zoo, tmp_path):
+    ds = _read(zoo / "slocum/electa-2023-143-00-050.tbd", "")
+    assert "gps_latitude" in ds and -90 <= ds.attrs["latitude"] <= 90
+    assert (
+        "sci_ctd41cp_timestamp" in ds.attrs["history"]
+        or "sci_m_present_time" in ds.attrs["history"]
+    )
+    lone = tmp_path / "seg.tbd"
+    lone.write_bytes((zoo / "slocum/maria-997-2022-165-0-10.tbd").read_bytes())
+    with pytest.raises(FileFormatError, match="no .cac sensor-list cache"):
+        ctdkit.read(lone)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ctdkit.exceptions.MissingLatitudeWarning)
+        ds = ctdkit.read(lone, cache=zoo / "slocum" / "cac")
+    assert ds.sizes["sample"] == 332

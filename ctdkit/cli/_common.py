@@ -59,6 +59,11 @@ def add_format(p: argparse.ArgumentParser) -> None:
         help="force the reader instead of detecting it: cnv, btl, castaway, csv, netcdf, wtr, "
         "edf or slocum (ctdkit.io.FORMATS); FILE '-' reads standard input",
     )
+    p.add_argument(
+        "--cache",
+        metavar="DIR",
+        help="Slocum glider .cac cache folder (default: cac/ beside or above)",
+    )
 
 
 def parse_var_map(items: list[str]) -> dict[str, str]:
@@ -90,6 +95,7 @@ def load_input(args: argparse.Namespace) -> xr.Dataset:
             variables=parse_var_map(args.var) or None,
             latitude=args.latitude,
             format=getattr(args, "format", None),
+            **({"cache": args.cache} if getattr(args, "cache", None) else {}),
         )
     else:
         raise ValueError("no input: give FILE or --profile NAME")

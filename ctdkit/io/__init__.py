@@ -23,6 +23,7 @@ from ctdkit.io._common import PathLike, check_text, open_bytes
 from ctdkit.io.bottle import parse_btl, read_btl
 from ctdkit.io.netcdf import read_netcdf, write_netcdf
 from ctdkit.io.seabird import parse_cnv, read_cnv
+from ctdkit.io.slocum import SLOCUM_EXTENSIONS, read_slocum
 from ctdkit.io.text import parse_castaway, parse_csv, read_castaway, read_csv, read_edf, read_wtr
 
 __all__ = [
@@ -36,13 +37,14 @@ __all__ = [
     "read_csv",
     "read_edf",
     "read_netcdf",
+    "read_slocum",
     "read_wtr",
     "write_netcdf",
 ]
 
-Format = Literal["cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl"]
+Format = Literal["cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum"]
 #: Formats :func:`read` knows (its ``format=`` choices).
-FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl")
+FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum")
 
 
 def detect_format(path: PathLike) -> str:
@@ -67,6 +69,9 @@ def detect_format(path: PathLike) -> str:
 def _detect(raw: bytes, name: str, path: PathLike) -> str:
     if raw[:3] == b"CDF" or raw[:4] == b"\x89HDF":
         return "netcdf"
+    ext = name.lower().rsplit(".", 1)[-1] if "." in name else ""
+    if raw[:10] == b"dbd_label:" or ext in SLOCUM_EXTENSIONS:
+        return "slocum"
     check_text(raw, path)
     head = raw[:20000].decode("latin-1")
     ext = name.lower().rsplit(".", 1)[-1] if "." in name else ""
@@ -92,6 +97,7 @@ def read(
     variables: Mapping[str, str] | None = None,
     latitude: float | None = None,
     format: Format | None = None,
+    cache: PathLike | None = None,
 ) -> xr.Dataset:
     r"""Read any cast file ctdkit supports into the ctdkit data model.
 
@@ -107,8 +113,10 @@ def read(
         file has none and depth must come from pressure, a
         :class:`~ctdkit.exceptions.MissingLatitudeWarning` names the latitude
         assumed.
-    format : {'cnv', 'netcdf', 'csv', 'wtr', 'edf'}, optional
+    format : {'cnv', 'netcdf', 'csv', 'wtr', 'edf', 'castaway', 'btl', 'slocum'}, optional
         Skip detection (:func:`detect_format`).
+    cache : str or path-like, optional
+        Slocum only: folder of ``.cac`` caches (default ``cac/`` beside or above).
 
     Returns
     -------
@@ -139,6 +147,8 @@ def read(
     fmt = format or _detect(raw, name, path)
     if fmt == "netcdf":
         return read_netcdf(path, variables=variables, latitude=latitude)
+    if fmt == "slocum":
+        return read_slocum(path, cache=cache, latitude=latitude)
     if fmt == "wtr":
         return read_wtr(path)
     if fmt == "edf":
@@ -163,6 +173,7 @@ def read_stdin(
     variables: Mapping[str, str] | None = None,
     latitude: float | None = None,
     format: Format | None = None,
+    cache: PathLike | None = None,
 ) -> xr.Dataset:
     """Read a cast file from standard input (the CLI's FILE ``-``); see :func:`read`.
 
@@ -181,7 +192,7 @@ def read_stdin(
         if spool.stat().st_size == 0:
             raise FileFormatError("-: standard input is empty; expected a cast file")
         try:
-            ds = read(spool, variables=variables, latitude=latitude, format=format)
+            ds = read(spool, variables=variables, latitude=latitude, format=format, cache=cache)
         except FileFormatError as exc:  # name standard input, not the spool file
             raise FileFormatError(str(exc).replace(str(spool), str(path))) from None
         ds.load()
