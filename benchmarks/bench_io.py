@@ -91,14 +91,14 @@ def main() -> None:
     for path in files:
         expected = data_lines(path)
         try:
-            t_ours, ds = median_time(lambda: ctdkit.read(path), args.repeat)
+            t_ours, ds = median_time(lambda p=path: ctdkit.read(p), args.repeat)
             ours = f"{t_ours * 1e3:7.1f}ms"
         except ctdkit.FileFormatError:
             t_ours, ours = None, "refused"
         cells = []
         for name, fn in PEERS.items():
             try:
-                t, rows = median_time(lambda: fn(path), args.repeat)
+                t, rows = median_time(lambda f=fn, p=path: f(p), args.repeat)
             except Exception as exc:  # a peer's failure is a result, not a crash
                 cells.append(f"{'error ' + type(exc).__name__[:11]:>18s}")
                 continue

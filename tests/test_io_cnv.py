@@ -312,7 +312,7 @@ def test_cnv_name_indices_by_rule_never_shift_a_channel(tmp_path, indices, what)
         "c0S/m: Conductivity [S/m]",
         "sbeox0ML/L: Oxygen, SBE 43 [ml/l]",
     ]
-    header = "".join(f"# name {i} = {n}\n" for i, n in zip(indices, names))
+    header = "".join(f"# name {i} = {n}\n" for i, n in zip(indices, names, strict=True))
     p = tmp_path / "mutated.cnv"
     p.write_text(f"# nquan = 4\n{header}*END*\n{_MUTATION_DATA}")
     with pytest.warns(ctdkit.exceptions.FileHeaderWarning, match=what):

@@ -22,7 +22,7 @@ def parse_lat_lon(text: str, positive: str, negative: str) -> float | None:
     -------
     float or None
         Degrees (negative south/west); None for an empty, unreadable or
-        out-of-range value (|lat| > 90, |lon| > 360) — never ``''``.
+        out-of-range value (latitude beyond ±90°, longitude beyond ±360°) — never ``''``.
 
     Examples
     --------

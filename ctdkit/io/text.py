@@ -389,12 +389,13 @@ def read_castaway(
         One raw cast: ``pressure`` [dbar], ``depth`` [m], ``temperature``
         [°C], ``conductivity`` [S/m] (the file's µS/cm × 1e-4), ``salinity``;
         ``start_time`` from ``% Cast time (UTC)``, position from
-        ``% Start latitude/longitude`` (absent when the cast had no GPS fix).
+        ``% Start latitude`` and ``% Start longitude`` (absent when the cast had no
+        GPS fix).
 
     Raises
     ------
     FileFormatError
-        No ``% `` header, no table, or the errors of :func:`read_csv`.
+        No ``%`` header lines, no table, or the errors of :func:`read_csv`.
 
     Examples
     --------
