@@ -7,6 +7,7 @@ only run at the end: its figures are reported apart from the tuning set
 
 from __future__ import annotations
 
+import logging
 import warnings
 
 import numpy as np
@@ -322,3 +323,107 @@ def test_slocum_pair_has_gps_and_cache_is_found_or_named(zoo, tmp_path):
         warnings.simplefilter("ignore", ctdkit.exceptions.MissingLatitudeWarning)
         ds = ctdkit.read(lone, cache=zoo / "slocum" / "cac")
     assert ds.sizes["sample"] == 332
+
+
+# ----------------------------------------------------------------------------- peers
+
+
+def _peer_ctd(path):
+    import ctd
+
+    df = ctd.from_cnv(path)
+    return {c: df[c].to_numpy(dtype=float) for c in df.columns} | {
+        "_index": df.index.to_numpy(dtype=float)
+    }
+
+
+def _peer_sbs(path):
+    from seabirdscientific.instrument_data import read_cnv_file
+
+    ds = read_cnv_file(path, software="seasoft")
+    return {str(k): np.asarray(v.values, dtype=float) for k, v in ds.data_vars.items()}
+
+
+def _peer_pycnv(path):
+    import contextlib
+    import io
+    import locale
+
+    import pycnv
+
+    saved = locale.setlocale(locale.LC_ALL)
+    locale.setlocale(locale.LC_ALL, "C")  # pycnv fails under C.UTF-8 (peer_reads.tsv)
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            c = pycnv.pycnv(str(path), verbosity=0)
+    finally:
+        locale.setlocale(locale.LC_ALL, saved)
+    return {str(k): np.asarray(v, dtype=float) for k, v in c.data.items()}
+
+
+PEERS = {"python-ctd": _peer_ctd, "seabirdscientific": _peer_sbs, "pycnv": _peer_pycnv}
+
+#: Files each peer reads wrongly, and how (pinned: a fix upstream makes the test fail).
+PEER_BUGS = {
+    # whitespace-only data lines become NaN rows (4576 rows for 4442 data lines)
+    ("python-ctd", "cnv/oceissues644_04dk_SBE19.cnv"): "rows",
+    # silently return no rows
+    ("pycnv", "cnv/odp_nafc_cab041_2023_012.pcnv"): "rows",
+    ("pycnv", "cnv/oceissues2328_fathom_SBE19plus.cnv"): "rows",
+    ("pycnv", "other/ecofoci_CTD001.ros"): "rows",
+}
+
+
+def _peer_reads(name, fn, path, n):
+    """The peer's columns, or None when it fails or returns another number of rows."""
+    logging.disable(logging.CRITICAL)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            cols = fn(path)
+    except Exception:  # noqa: BLE001 - a peer's failure is the result
+        return None
+    finally:
+        logging.disable(logging.NOTSET)
+    rows = len(next(iter(cols.values()))) if cols else 0
+    return cols if rows == n else ("rows", rows)
+
+
+@pytest.mark.parametrize("peer", list(PEERS))
+def test_zoo_values_agree_with_each_peer_where_it_reads(zoo, peer):
+    pytest.importorskip(
+        {"python-ctd": "ctd", "seabirdscientific": "seabirdscientific"}.get(peer, peer)
+    )
+    fn = PEERS[peer]
+    agreed = 0
+    for rel, (n, _) in READ.items():
+        if not rel.endswith((".cnv", ".pcnv", ".ros")):
+            continue
+        if peer == "python-ctd" and not (zoo / rel).read_bytes().isascii():
+            continue  # python-ctd guesses the encoding of latin-1 files in ~1 s each (bench_io)
+        cols = _peer_reads(peer, fn, zoo / rel, n)
+        bug = PEER_BUGS.get((peer, rel))
+        if bug == "rows":
+            assert cols is None or isinstance(cols, tuple), f"{peer} now reads {rel}: unpin"
+            continue
+        if cols is None or isinstance(cols, tuple):
+            continue  # the peer refuses the file (ctdkit reads it: test_zoo_reads)
+        ds = _read(zoo / rel, rel)
+        for var in ("temperature", "pressure", "depth"):
+            if var not in ds or "sbe_name" not in ds[var].attrs:
+                continue
+            theirs = cols.get(ds[var].attrs["sbe_name"])
+            if theirs is None and var == "pressure" and "_index" in cols:
+                theirs = cols["_index"]  # python-ctd's index is the pressure
+            if theirs is None:
+                continue
+            if "IPTS-68" in ds[var].attrs.get("comment", ""):
+                theirs = theirs * T68  # peers keep IPTS-68 as written
+            ours = ds[var].values
+            bad = ~np.isfinite(ours)  # ctdkit's NaN: the file's bad_flag (peers keep it)
+            np.testing.assert_allclose(
+                ours[~bad], theirs[~bad], rtol=1e-12, err_msg=f"{peer} {rel} {var}"
+            )
+        agreed += 1
+    expected = {"python-ctd": 17, "seabirdscientific": 14, "pycnv": 28}[peer]
+    assert agreed == expected
