@@ -241,6 +241,10 @@ def parse_table(
             fast = None
         if fast is not None and fast.shape == (len(lines), ncols):
             return fast
+        if fixed_width:
+            mixed = _fast_except_broken(lines, ncols, sep, fixed_width)
+            if mixed is not None:
+                return mixed
     if sep is None:
         tokens = [line.split() for line in lines]
     else:
@@ -274,6 +278,43 @@ def parse_table(
                     ) from None
         raise  # pragma: no cover - np.array and float() agree
     return values.reshape(len(lines), ncols)
+
+
+def _fast_except_broken(
+    lines: Sequence[str], ncols: int, sep: str | None, width: int
+) -> np.ndarray | None:
+    """Parse regular lines with numpy's C parser and split only the broken ones at the width.
+
+    Lines with another field count (fields that run together, e.g.
+    ``13.5181-218.764914``) are split at the fixed width; None when any line
+    still fails, so that the caller's checked path names it.
+    """
+    counts = np.fromiter((len(line.split(sep)) for line in lines), np.int64, len(lines))
+    broken = np.flatnonzero(counts != ncols)
+    if broken.size == 0 or broken.size > len(lines) // 2:
+        return None
+    good = np.ones(len(lines), dtype=bool)
+    good[broken] = False
+    out = np.empty((len(lines), ncols))
+    try:
+        body = np.loadtxt(
+            io.StringIO("\n".join(line for line, ok in zip(lines, good, strict=True) if ok)),
+            delimiter=sep,
+            comments=None,
+            ndmin=2,
+            dtype=np.float64,
+        )
+    except ValueError:
+        return None
+    if body.shape != (int(good.sum()), ncols):
+        return None
+    out[good] = body
+    for i in broken:
+        fields = _split_fixed(lines[i], ncols, width)
+        if fields is None:
+            return None
+        out[i] = [float(f) for f in fields]
+    return out
 
 
 def _split_fixed(line: str, ncols: int, width: int | None) -> list[str] | None:
