@@ -267,3 +267,39 @@ def test_bad_archives(tmp_path):
 def test_non_cast_files_are_refused_clearly(shared_data, name):
     with pytest.raises(FileFormatError, match=r"no temperature column; columns found: \["):
         ctdkit.read(shared_data / name)
+
+
+@pytest.mark.parametrize(
+    "values, units, first",
+    [
+        ([1685041403.0, 1685041413.0], None, "2023-05-25T19:03:23"),  # unix seconds
+        ([1685041403000.0, 1685041413000.0], None, "2023-05-25T19:03:23"),  # unix ms
+        ([738000.5, 738000.6], None, "2020-07-28T12:00:00"),  # MATLAB datenum
+        ([10.0, 20.0], "seconds since 2020-01-01", "2020-01-01T00:00:10"),
+        ([1.5, 2.5], "days since 2020-01-01T00:00:00Z", "2020-01-02T12:00:00"),
+        ([32.5, 32.6], "timeJ", "2021-02-01T12:00:00"),  # start_time 2021-…: Feb 1 12:00
+        ([60.0, 70.0], "timeS", "2021-06-01T00:01:00"),
+    ],
+)
+def test_numeric_time_columns_become_time(tmp_path, values, units, first):
+    p = tmp_path / "log.csv"
+    rows = "".join(f"{v!r},{k + 1.0},{20 - k}\n" for k, v in enumerate(values))
+    p.write_text(f"start_time = 2021-06-01 00:00:00\nstamp,depth,temp\n{rows}")
+    ds = ctdkit.read(p, variables={"time": "stamp"}, time_units=units)
+    assert str(ds["time"].values[0]).startswith(first)
+    assert ds["temperature"].values.tolist() == [20.0, 19.0]
+
+
+def test_numeric_time_unit_unknown_or_unset_clock(tmp_path, run_cli):
+    p = tmp_path / "log.csv"
+    p.write_text("stamp,depth,temp\n10,1,20\n20,2,19\n")
+    with pytest.raises(ctdkit.FileFormatError, match="cannot tell its unit.*--time-units"):
+        ctdkit.read(p, variables={"time": "stamp"})
+    # without --var time=…, an ambiguous numeric time column is kept as it is
+    assert "stamp" in ctdkit.read(p) and "time" not in ctdkit.read(p)
+    p.write_text("time,depth,temp\n1685041403,1,20\n0,2,19\n1685041423,3,18\n")
+    ds = ctdkit.read(p)  # unix seconds told from the values; the 0 record is flagged
+    assert ds["time_qc"].values.tolist() == [1, 4, 1]
+    assert np.isnat(ds["time"].values[1]) and ds["depth"].values.tolist() == [1.0, 2.0, 3.0]
+    r = run_cli("read", p, "--var", "time=time", "--time-units", "nope")
+    assert r.returncode == 1 and "time_units 'nope' not understood" in r.stderr

@@ -64,6 +64,12 @@ def add_format(p: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help="Slocum glider .cac cache folder (default: cac/ beside or above)",
     )
+    p.add_argument(
+        "--time-units",
+        metavar="UNIT",
+        help="unit of a numeric time column (--var time=COLUMN): unix, unix_ms, datenum, "
+        "timeJ, timeS or '<seconds|days> since <date>'; default told from the values",
+    )
 
 
 def parse_var_map(items: list[str]) -> dict[str, str]:
@@ -95,7 +101,8 @@ def load_input(args: argparse.Namespace) -> xr.Dataset:
             variables=parse_var_map(args.var) or None,
             latitude=args.latitude,
             format=getattr(args, "format", None),
-            **({"cache": args.cache} if getattr(args, "cache", None) else {}),
+            cache=getattr(args, "cache", None),
+            time_units=getattr(args, "time_units", None),
         )
     else:
         raise ValueError("no input: give FILE or --profile NAME")

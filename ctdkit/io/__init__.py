@@ -98,6 +98,7 @@ def read(
     latitude: float | None = None,
     format: Format | None = None,
     cache: PathLike | None = None,
+    time_units: str | None = None,
 ) -> xr.Dataset:
     r"""Read any cast file ctdkit supports into the ctdkit data model.
 
@@ -117,6 +118,9 @@ def read(
         Skip detection (:func:`detect_format`).
     cache : str or path-like, optional
         Slocum only: folder of ``.cac`` caches (default ``cac/`` beside or above).
+    time_units : str, optional
+        CSV only: unit of a numeric time column (``'unix'``, ``'datenum'``,
+        ``'days since 2020-01-01'`` … see :func:`ctdkit.io.columns.numeric_time`).
 
     Returns
     -------
@@ -164,7 +168,7 @@ def read(
         return parse_btl(text, path=path, variables=variables, latitude=latitude)
     if fmt == "castaway":
         return parse_castaway(text, path=path, variables=variables, latitude=latitude)
-    return parse_csv(text, path=path, variables=variables, latitude=latitude)
+    return parse_csv(text, path=path, variables=variables, latitude=latitude, time_units=time_units)
 
 
 def read_stdin(
@@ -174,6 +178,7 @@ def read_stdin(
     latitude: float | None = None,
     format: Format | None = None,
     cache: PathLike | None = None,
+    time_units: str | None = None,
 ) -> xr.Dataset:
     """Read a cast file from standard input (the CLI's FILE ``-``); see :func:`read`.
 
@@ -192,7 +197,14 @@ def read_stdin(
         if spool.stat().st_size == 0:
             raise FileFormatError("-: standard input is empty; expected a cast file")
         try:
-            ds = read(spool, variables=variables, latitude=latitude, format=format, cache=cache)
+            ds = read(
+                spool,
+                variables=variables,
+                latitude=latitude,
+                format=format,
+                cache=cache,
+                time_units=time_units,
+            )
         except FileFormatError as exc:  # name standard input, not the spool file
             raise FileFormatError(str(exc).replace(str(spool), str(path))) from None
         ds.load()

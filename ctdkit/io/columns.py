@@ -14,7 +14,7 @@ from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, find_column, resolve_mapping, sanitize_name, unique_name
 from ctdkit.io._finish import finish_cast
 
-__all__ = ["ALIASES", "columns_to_cast", "unit_factor"]
+__all__ = ["ALIASES", "TIME_UNITS", "columns_to_cast", "numeric_time", "unit_factor"]
 
 #: Recognised column names (compared lower-case, units in brackets removed), in priority order.
 ALIASES: Mapping[str, tuple[str, ...]] = {
@@ -115,11 +115,13 @@ def columns_to_cast(
     standard_names: Mapping[str, str] | None = None,
     instrument: str | None = None,
     reader: str = "read_csv",
+    time_units: str | None = None,
 ) -> xr.Dataset:
     """Build one raw cast, in time order, from named 1-D columns.
 
     Columns are recognised by :data:`ALIASES` (or the caller's ``variables``);
-    every other numeric column is kept under its sanitized name.
+    every other numeric column is kept under its sanitized name.  A numeric
+    time column becomes ``time`` by :func:`numeric_time` (``time_units``).
     """
     columns = list(table)
     mapping = map_columns(columns, variables, path, standard_names=standard_names)
@@ -146,12 +148,35 @@ def columns_to_cast(
                 core[name] = core[name] * factor
                 history.append(note)
     time = None
+    time_qc = None
     if "time" in mapping:
-        if np.issubdtype(np.asarray(table[mapping["time"]]).dtype, np.number):
-            history.append(f"numeric time column {mapping['time']!r} kept as is (no epoch known)")
-            del mapping["time"]
+        column = mapping["time"]
+        if np.issubdtype(np.asarray(table[column]).dtype, np.number):
+            explicit = "time" in (variables or {}) or time_units is not None
+            try:
+                time, note = numeric_time(
+                    table[column],
+                    time_units,
+                    column=column,
+                    path=path,
+                    start=meta.get("start_time", meta.get("start")),
+                )
+            except FileFormatError:
+                if explicit:
+                    raise
+                history.append(f"numeric time column {column!r} kept as is (no epoch known)")
+                del mapping["time"]
+            else:
+                history.append(note)
+                unset = np.isnat(time) & np.isfinite(np.asarray(table[column], dtype=float))
+                if unset.any():
+                    time_qc = np.where(unset, 4, 1).astype(np.int8)
+                    history.append(
+                        f"{int(unset.sum())} records stamped 0 or before 1971 (an unset clock): "
+                        "time NaT, time_qc = 4"
+                    )
         else:
-            time = _times(table[mapping["time"]], mapping["time"], path)
+            time = _times(table[column], column, path)
     lat = latitude
     lon = None
     for key in ("latitude", "longitude"):
@@ -182,9 +207,16 @@ def columns_to_cast(
     if time is not None:
         tt = time.astype("datetime64[ns]").astype(np.int64).astype(float)
         tt[np.isnat(time)] = np.inf
-        if np.any(np.diff(tt) < 0):
+        if np.any(np.diff(tt[np.isfinite(tt)]) < 0):  # NaT records do not force a sort
             order = np.argsort(tt, kind="stable")
             history.append("samples sorted into time order")
+    if time_qc is not None:
+        extra["time_qc"] = time_qc
+        extra_attrs["time_qc"] = {
+            "long_name": "time quality flag",
+            "flag_values": np.array([1, 4], dtype=np.int8),
+            "flag_meanings": "good unset_clock_zero_or_before_1971",
+        }
     if order is not None:
         core = {k: v[order] for k, v in core.items()}
         extra = {k: v[order] for k, v in extra.items()}
@@ -209,6 +241,121 @@ def columns_to_cast(
         source_file=path,
         attrs=meta,
         history=history,
+    )
+
+
+#: ``time_units`` choices of :func:`numeric_time` besides CF ``<unit> since <date>``.
+TIME_UNITS = ("unix", "unix_ms", "datenum", "timeJ", "timeS")
+_DAY_NS = 86400 * 10**9
+
+
+def numeric_time(
+    values: Any,
+    units: str | None = None,
+    *,
+    column: str = "time",
+    path: PathLike = "<table>",
+    start: Any = None,
+) -> tuple[np.ndarray, str]:
+    """Times from a numeric column: unix seconds, days since, MATLAB datenum, timeJ, timeS.
+
+    Parameters
+    ----------
+    values : array_like
+        The column.
+    units : str, optional
+        ``'unix'`` (seconds since 1970), ``'unix_ms'``, ``'datenum'`` (MATLAB
+        days, 1 = 0000-01-01), ``'timeJ'`` (Sea-Bird Julian day of ``start``'s
+        year, 1.0 = Jan 1 00:00), ``'timeS'`` (seconds since ``start``) or a CF
+        ``'<seconds|minutes|hours|days> since <date>'``.  Default: told from the
+        values — 3e8…4.1e9 are unix seconds (1979–2099), 3e11…4.1e12 unix
+        milliseconds, 7e5…8e5 MATLAB datenums (1916–2190); anything else needs
+        ``units``.
+    start : datetime-like, optional
+        Start time for ``timeJ`` (its year) and ``timeS``.
+
+    Returns
+    -------
+    (numpy.ndarray of datetime64[ns], str)
+        The times and a note for ``history``.  Records stamped 0 or before
+        1971 (an unset logger clock) are NaT.
+
+    Raises
+    ------
+    FileFormatError
+        The unit cannot be told from the values (pass ``time_units`` /
+        ``--time-units``), or ``timeJ``/``timeS`` without a start time.
+
+    Examples
+    --------
+    >>> t, note = numeric_time([1.6e9, 1.6e9 + 60])
+    >>> str(t[0]), note
+    ('2020-09-13T12:26:40.000000000', "time <- column 'time' as unix seconds")
+    >>> str(numeric_time([738000.5], "datenum")[0][0])
+    '2020-07-28T12:00:00.000000000'
+    """
+    v = np.asarray(values, dtype=float)
+    finite = v[np.isfinite(v) & (v != 0)]
+    unit = units
+    if unit is None and finite.size:
+        lo, hi = float(np.min(finite)), float(np.max(finite))
+        for name, (a, b) in {"unix": (3e8, 4.1e9), "unix_ms": (3e11, 4.1e12)}.items():
+            if a <= lo and hi <= b:
+                unit = name
+        if unit is None and 7e5 <= lo and hi <= 8e5:
+            unit = "datenum"
+    if unit is None:
+        raise FileFormatError(
+            f"{path}: numeric time column {column!r}: cannot tell its unit from the values "
+            f"({finite.min() if finite.size else 'none'} …); give time_units= (--time-units): "
+            f"one of {TIME_UNITS} or '<seconds|days> since <date>'"
+        )
+    ns = _to_ns(v, unit, column=column, path=path, start=start)
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(ns) & (ns >= 365 * _DAY_NS)  # 0 / 1970 stamps: an unset clock
+    out = np.full(v.shape, np.datetime64("NaT"), dtype="datetime64[ns]")
+    out[ok] = ns[ok].astype(np.int64).astype("datetime64[ns]")
+    return out, f"time <- column {column!r} as {unit_label(unit)}"
+
+
+def unit_label(unit: str) -> str:
+    """Words for a ``time_units`` value (for history)."""
+    return {
+        "unix": "unix seconds",
+        "unix_ms": "unix milliseconds",
+        "datenum": "MATLAB datenum",
+        "timeJ": "Julian days of the start year",
+        "timeS": "seconds since the start time",
+    }.get(unit, unit)
+
+
+def _to_ns(v: np.ndarray, unit: str, *, column: str, path: PathLike, start: Any) -> np.ndarray:
+    scale = {"unix": 1e9, "unix_ms": 1e6}
+    if unit in scale:
+        return v * scale[unit]
+    if unit == "datenum":  # MATLAB: day 719529 is 1970-01-01
+        return (v - 719529.0) * _DAY_NS
+    m = re.fullmatch(r"\s*(second|minute|hour|day)s?\s+since\s+(.+)", unit, flags=re.IGNORECASE)
+    if m:
+        step = {"second": 1e9, "minute": 60e9, "hour": 3600e9, "day": float(_DAY_NS)}
+        epoch = (
+            pd.Timestamp(m.group(2)).tz_localize(None)
+            if pd.Timestamp(m.group(2)).tz
+            else pd.Timestamp(m.group(2))
+        )
+        return epoch.value + v * step[m.group(1).lower()]
+    if unit in ("timeJ", "timeS"):
+        if start is None:
+            raise FileFormatError(
+                f"{path}: time column {column!r} in {unit} needs a start time (none in the file)"
+            )
+        t0 = pd.Timestamp(start)
+        if unit == "timeS":
+            return t0.value + v * 1e9
+        return pd.Timestamp(year=t0.year, month=1, day=1).value + (v - 1.0) * _DAY_NS
+    raise FileFormatError(
+        f"{path}: time_units {unit!r} not understood; expected one of {TIME_UNITS} "
+        "or '<seconds|minutes|hours|days> since <date>'"
     )
 
 

@@ -146,6 +146,7 @@ def read_csv(
     *,
     variables: Mapping[str, str] | None = None,
     latitude: float | None = None,
+    time_units: str | None = None,
 ) -> xr.Dataset:
     r"""Read a delimited text cast or trajectory (CSV, TSV, ``.ctd``) as one raw cast.
 
@@ -165,6 +166,10 @@ def read_csv(
         Canonical name -> column name, e.g. ``{"temperature": "T_probe"}``.
     latitude : float, optional
         Latitude [°N] for pressure -> depth (overrides the file's).
+    time_units : str, optional
+        Unit of a numeric time column (see :func:`ctdkit.io.columns.numeric_time`):
+        ``'unix'``, ``'unix_ms'``, ``'datenum'``, ``'timeJ'``, ``'timeS'`` or
+        ``'<unit> since <date>'``; default told from the values when it can be.
 
     Returns
     -------
@@ -187,7 +192,7 @@ def read_csv(
     ([-1.2, -1.3], 19.795)
     """
     text, _ = read_text(path)
-    return parse_csv(text, path=path, variables=variables, latitude=latitude)
+    return parse_csv(text, path=path, variables=variables, latitude=latitude, time_units=time_units)
 
 
 def parse_csv(
@@ -196,6 +201,7 @@ def parse_csv(
     path: PathLike = "<csv>",
     variables: Mapping[str, str] | None = None,
     latitude: float | None = None,
+    time_units: str | None = None,
 ) -> xr.Dataset:
     """Parse the text of a delimited cast file (see :func:`read_csv`)."""
     cols, meta, units = _table(text, path)
@@ -212,6 +218,7 @@ def parse_csv(
         attrs=meta,
         var_attrs=var_attrs,
         reader="read_csv",
+        time_units=time_units,
     )
     if lon is not None and "longitude" not in ds.attrs:
         ds.attrs["longitude"] = float(lon)
