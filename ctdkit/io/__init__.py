@@ -22,6 +22,7 @@ from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, check_text, open_bytes
 from ctdkit.io.bottle import parse_btl, read_btl
 from ctdkit.io.netcdf import read_netcdf, write_netcdf
+from ctdkit.io.rbr import read_rsk
 from ctdkit.io.seabird import parse_cnv, read_cnv
 from ctdkit.io.slocum import SLOCUM_EXTENSIONS, read_slocum
 from ctdkit.io.text import parse_castaway, parse_csv, read_castaway, read_csv, read_edf, read_wtr
@@ -37,14 +38,15 @@ __all__ = [
     "read_csv",
     "read_edf",
     "read_netcdf",
+    "read_rsk",
     "read_slocum",
     "read_wtr",
     "write_netcdf",
 ]
 
-Format = Literal["cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum"]
+Format = Literal["cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum", "rsk"]
 #: Formats :func:`read` knows (its ``format=`` choices).
-FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum")
+FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum", "rsk")
 
 
 def detect_format(path: PathLike) -> str:
@@ -72,6 +74,8 @@ def _detect(raw: bytes, name: str, path: PathLike) -> str:
     ext = name.lower().rsplit(".", 1)[-1] if "." in name else ""
     if raw[:10] == b"dbd_label:" or ext in SLOCUM_EXTENSIONS:
         return "slocum"
+    if raw[:16] == b"SQLite format 3\x00":
+        return "rsk"
     check_text(raw, path)
     head = raw[:20000].decode("latin-1")
     ext = name.lower().rsplit(".", 1)[-1] if "." in name else ""
@@ -114,7 +118,7 @@ def read(
         file has none and depth must come from pressure, a
         :class:`~ctdkit.exceptions.MissingLatitudeWarning` names the latitude
         assumed.
-    format : {'cnv', 'netcdf', 'csv', 'wtr', 'edf', 'castaway', 'btl', 'slocum'}, optional
+    format : {'cnv', 'netcdf', 'csv', 'wtr', 'edf', 'castaway', 'btl', 'slocum', 'rsk'}, optional
         Skip detection (:func:`detect_format`).
     cache : str or path-like, optional
         Slocum only: folder of ``.cac`` caches (default ``cac/`` beside or above).
@@ -153,6 +157,12 @@ def read(
         return read_netcdf(path, variables=variables, latitude=latitude)
     if fmt == "slocum":
         return read_slocum(path, cache=cache, latitude=latitude)
+    if fmt == "rsk":
+        with open(path, "rb") as head:
+            plain = head.read(16) == raw[:16]
+        if not plain:
+            raise FileFormatError(f"{path}: a compressed .rsk: decompress it first (SQLite)")
+        return read_rsk(path, latitude=latitude)
     if fmt == "wtr":
         return read_wtr(path)
     if fmt == "edf":

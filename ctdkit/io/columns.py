@@ -11,7 +11,14 @@ import pandas as pd
 import xarray as xr
 
 from ctdkit.exceptions import FileFormatError
-from ctdkit.io._common import PathLike, find_column, resolve_mapping, sanitize_name, unique_name
+from ctdkit.io._common import (
+    PathLike,
+    find_column,
+    normalize_name,
+    resolve_mapping,
+    sanitize_name,
+    unique_name,
+)
 from ctdkit.io._finish import finish_cast
 
 __all__ = ["ALIASES", "TIME_UNITS", "columns_to_cast", "numeric_time", "unit_factor"]
@@ -28,12 +35,32 @@ ALIASES: Mapping[str, tuple[str, ...]] = {
         "sea_water_temperature",
         "wtr",
         "t090c",
+        "ctdtmp",
     ),
     "depth": ("ctd_depth", "depth", "depth_m", "dep", "z", "depth_below_surface"),
-    "pressure": ("ctd_pressure", "pressure", "pres", "prs", "press", "dbar", "p", "sea_pressure"),
-    "time": ("ctd_time", "time", "datetime", "date_time", "timestamp", "time_utc", "juld"),
+    "pressure": (
+        "ctd_pressure",
+        "pressure",
+        "pres",
+        "prs",
+        "press",
+        "dbar",
+        "p",
+        "sea_pressure",
+        "ctdprs",
+    ),
+    "time": (
+        "ctd_time",
+        "time",
+        "datetime",
+        "date_time",
+        "date/time",
+        "timestamp",
+        "time_utc",
+        "juld",
+    ),
     "conductivity": ("conductivity", "cond", "c"),
-    "salinity": ("salinity", "sal", "psal", "practical_salinity", "s"),
+    "salinity": ("salinity", "sal", "psal", "practical_salinity", "s", "ctdsal"),
     "latitude": ("latitude", "lat"),
     "longitude": ("longitude", "lon", "long"),
 }
@@ -51,6 +78,7 @@ _STANDARD_NAMES = {
 
 #: Unit written in a column name -> (factor to the canonical unit, canonical name it applies to).
 _UNITS: tuple[tuple[str, float, str], ...] = (
+    (r"\bi?pts-?68\b|\bits-68\b", 1.0 / 1.00024, "temperature"),  # IPTS-68 -> ITS-90
     (r"micro\s*siemens\s*per\s*centimet|[uµμ]s/cm", 1e-4, "conductivity"),
     (r"milli\s*siemens\s*per\s*centimet|ms/cm", 0.1, "conductivity"),
     (r"\bpsi\b", 0.6894757, "pressure"),
@@ -176,12 +204,16 @@ def columns_to_cast(
                         "time NaT, time_qc = 4"
                     )
         else:
-            time = _times(table[column], column, path)
+            values, date_col = _with_date(table, column)
+            if date_col:
+                history.append(f"time <- columns {date_col!r} + {column!r} (date and time of day)")
+                mapping["date"] = date_col
+            time = _times(values, column, path)
     lat = latitude
     lon = None
     for key in ("latitude", "longitude"):
         if key in mapping:
-            vals = _numeric(table[mapping[key]], mapping[key], path)
+            vals = nmea_degrees(_numeric(table[mapping[key]], mapping[key], path), key)
             finite = vals[np.isfinite(vals)]
             value = float(np.median(finite)) if finite.size else None
             if key == "latitude" and lat is None:
@@ -357,6 +389,42 @@ def _to_ns(v: np.ndarray, unit: str, *, column: str, path: PathLike, start: Any)
         f"{path}: time_units {unit!r} not understood; expected one of {TIME_UNITS} "
         "or '<seconds|minutes|hours|days> since <date>'"
     )
+
+
+_TIME_OF_DAY = re.compile(r"\d{1,2}:\d{2}(:\d{2}(\.\d+)?)?")
+
+
+def _with_date(table: Mapping[str, Any], column: str) -> tuple[Any, str | None]:
+    """A time-of-day column joined to the table's date column (AML, SAIV …), if it needs one."""
+    values = np.asarray(table[column])
+    sample = [str(v).strip() for v in values[:50]]
+    if not sample or not all(_TIME_OF_DAY.fullmatch(v) for v in sample if v):
+        return values, None
+    dates = [c for c in table if c != column and normalize_name(str(c)).startswith("date")]
+    if not dates:
+        return values, None
+    date = np.asarray(table[dates[0]]).astype(str)
+    return np.char.add(np.char.add(date, " "), values.astype(str)), dates[0]
+
+
+def nmea_degrees(values: np.ndarray, kind: str) -> np.ndarray:
+    """Decimal degrees from a position column, reading NMEA ``dddmm.mmmm`` when it is one.
+
+    A column whose values exceed ±90 (latitude) or ±180 (longitude) but stay
+    within ±9000/±18000 is NMEA-style degrees and minutes (SeaExplorer,
+    Slocum ``m_gps_lat``): 4408.899 -> 44° 08.899′ = 44.14832°.
+
+    Examples
+    --------
+    >>> nmea_degrees(np.array([4408.899, -6313.188]), "latitude").round(5).tolist()
+    [44.14832, -63.2198]
+    """
+    limit = 90.0 if kind == "latitude" else 180.0
+    finite = np.abs(values[np.isfinite(values)])
+    if not finite.size or finite.max() <= limit or finite.max() > 100 * limit:
+        return values
+    deg = np.trunc(values / 100.0)
+    return deg + (values - 100.0 * deg) / 60.0
 
 
 def _first_time(time: np.ndarray | None) -> Any:

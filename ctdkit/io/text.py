@@ -25,7 +25,13 @@ _SEPARATORS = (",", "\t", ";", None)
 
 
 def _split(line: str, sep: str | None) -> list[str]:
-    return line.split() if sep is None else [t.strip() for t in line.split(sep)]
+    """Fields of a line; empty fields after a trailing separator (``a;b;``) are dropped."""
+    if sep is None:
+        return line.split()
+    fields = [t.strip() for t in line.split(sep)]
+    while len(fields) > 1 and not fields[-1]:
+        fields.pop()
+    return fields
 
 
 def _is_number(tok: str) -> bool:
@@ -40,6 +46,7 @@ def _find_table(lines: list[str], path: PathLike) -> tuple[str | None, int, int]
     """Separator, header line index and first data line index of a delimited table."""
     for sep in _SEPARATORS:
         header = None
+        fallback = None  # a header whose first data line has another field count
         for i, line in enumerate(lines):
             fields = _split(line, sep)
             if len(fields) < 2:
@@ -53,9 +60,13 @@ def _find_table(lines: list[str], path: PathLike) -> tuple[str | None, int, int]
                 )
                 continue
             if header is not None and 2 * numeric >= len(fields):
-                return sep, header, i
+                if len(fields) == len(_split(lines[header], sep)):
+                    return sep, header, i
+                fallback = fallback or (sep, header, i)  # e.g. a short table above the data
             if numeric:
                 header = None
+        if fallback:
+            return fallback
         if (
             header is not None
             and sep is not None
@@ -75,8 +86,13 @@ def _table(text: str, path: PathLike) -> tuple[dict[str, np.ndarray], dict[str, 
     names = _split(lines[h], sep)
     ncols = len(names)
     units = [""] * ncols
-    if first > h + 1 and len(_split(lines[h + 1], sep)) == ncols:
-        units = _split(lines[h + 1], sep)
+    row = _split(lines[h + 1], sep) if first > h + 1 else []
+    if (
+        row
+        and len(row) <= ncols
+        and (len(row) == ncols or bool(sep and lines[h + 1].rstrip().endswith(sep)))
+    ):
+        units = row + [""] * (ncols - len(row))
     meta = _key_values(lines[:h])
     rows: list[list[str]] = []
     numbers: list[int] = []
@@ -87,6 +103,8 @@ def _table(text: str, path: PathLike) -> tuple[dict[str, np.ndarray], dict[str, 
         if re.match(r"\s*END", line, flags=re.IGNORECASE):
             break
         fields = _split(line, sep)
+        if len(fields) < ncols and sep is not None and line.rstrip("\r\n").endswith(sep):
+            fields += [""] * (ncols - len(fields))  # empty last values before a trailing sep
         if len(fields) != ncols:
             raise FileFormatError(
                 f"{path}: line {k + 1}: found {len(fields)} fields, expected {ncols} "
@@ -122,11 +140,14 @@ def _key_values(lines: list[str]) -> dict[str, Any]:
         key, sep, value = line.partition("=")
         if not sep:
             key, sep, value = line.partition(":")
+        spaced = re.match(r"[*#%]*\s*((?:lat|lon)\w*)\s+([-+\d][^=:]*)$", line, re.IGNORECASE)
+        if not sep and spaced:  # '*Lat -63.420' (Oceanscience UCTD)
+            key, sep, value = spaced.group(1), " ", spaced.group(2)
         if not sep:
             if line.strip() and "title" not in meta:
                 meta["title"] = line.strip()
             continue
-        k = sanitize_name(key.strip()).lower()
+        k = sanitize_name(key.strip().lstrip("*#% ")).lower()
         v = value.strip()
         if k.startswith("lat"):
             lat = parse_lat_lon(v, "N", "S")
@@ -205,6 +226,7 @@ def parse_csv(
 ) -> xr.Dataset:
     """Parse the text of a delimited cast file (see :func:`read_csv`)."""
     cols, meta, units = _table(text, path)
+    masked = woce_flags(cols)
     lat = latitude if latitude is not None else meta.pop("latitude", None)
     lon = meta.pop("longitude", None)
     var_attrs = {
@@ -222,7 +244,31 @@ def parse_csv(
     )
     if lon is not None and "longitude" not in ds.attrs:
         ds.attrs["longitude"] = float(lon)
+    if masked:
+        ds = add_history(ds, f"WOCE flag 9 (not sampled) -> NaN: {masked}")
     return ds
+
+
+def woce_flags(cols: dict[str, np.ndarray]) -> dict[str, int]:
+    """Set values whose WOCE ``<NAME>_FLAG_W`` is 9 (not sampled, e.g. -999) to NaN, in place.
+
+    Returns the number of values masked per column.
+
+    Examples
+    --------
+    >>> cols = {"CTDOXY": np.array([-999.0, 259.7]), "CTDOXY_FLAG_W": np.array([9.0, 2.0])}
+    >>> woce_flags(cols), cols["CTDOXY"].tolist()
+    ({'CTDOXY': 1}, [nan, 259.7])
+    """
+    masked = {}
+    for name in list(cols):
+        base = name[: -len("_FLAG_W")] if name.upper().endswith("_FLAG_W") else None
+        if base in cols and cols[base].dtype.kind == "f" and cols[name].dtype.kind == "f":
+            bad = cols[name] == 9
+            if bad.any():
+                cols[base] = np.where(bad, np.nan, cols[base])
+                masked[base] = int(bad.sum())
+    return masked
 
 
 def read_wtr(path: PathLike) -> xr.Dataset:
