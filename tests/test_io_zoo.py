@@ -29,6 +29,7 @@ HELD_BACK = {
     "btl/mcappola_LMG1701_004.btl",
     "castaway/hyo2_11E101663_20120821_122817.csv",
     "slocum/electa-2023-143-00-050.sbd",
+    "slocum/electa-2023-143-00-050.tbd",
     "glider/seagliderOG1_p0050003_20080606.nc",
 }
 
@@ -220,12 +221,67 @@ READ = {
             "pressure": (0.28219999745488167, 3.2141000032424927),
         },
     ),
+    "slocum/electa-2023-143-00-050.tbd": (
+        409,
+        {"temperature": (22.655000686645508, 22.645700454711914)},
+    ),
     "slocum/electa-2023-143-00-050.sbd": (
         409,
         {
             "temperature": (22.655000686645508, 22.645700454711914),
             "pressure": (0.07029999978840351, 0.02940000034868717),
         },
+    ),
+    # other profilers, by the text-table rules
+    "other/hyo2_aml_seacast_440_sample.csv": (  # [data] section; Date + Time columns joined
+        4029,
+        {"temperature": (25.362, 25.313), "pressure": (-0.11, -0.68)},
+    ),
+    "other/hyo2_oceanscience_PS118_3-1_down.asc": (  # '*scan# C[S/m] T[degC] P[dbar]'
+        2388,
+        {"temperature": (-0.764, -0.903), "pressure": (1.187, 584.594)},
+    ),
+    "other/hyo2_valeport_VL_80115_220908191353.vp2": (  # trailing tabs; mS/cm units row
+        26,
+        {"temperature": (23.81, 15.546), "pressure": (1.022, 13.507), "depth": (1.012, 13.363)},
+    ),
+    "other/oce_18HU20130507_00235_00001_ct1.csv": (  # WOCE exchange: ITS-68, FLAG_W 9
+        1097,
+        {"temperature": (9.8494 * T68, 4.2682 * T68), "pressure": (5.0, 1101.0)},
+    ),
+    "other/oce_saiv.txt": (319, {"temperature": (8.221, 2.391), "depth": (0.0, 0.0)}),
+    "other/oceglider_sea019.54.gli.sub.100.gz": (  # SeaExplorer; Lat/Lon in ddmm.mmm
+        91,
+        {"temperature": (9.6, 9.3), "depth": (9.2, 10.8)},
+    ),
+    # RBR: sea pressure (absolute - 10.1325 dbar) is the pressure
+    "rsk/guanlu129_066024_20190823_0915_CTD_Data.rsk": (
+        6376,
+        {
+            "temperature": (15.954681396484375, 11.609283447265625),
+            "pressure": (-0.16258907318115234, -0.33267688751220703),
+        },
+    ),
+    # netCDF (values as netCDF4 decodes them; NaN = fill of the last level)
+    "argo/argopydata_5900865_prof.nc": (
+        80 * 71,
+        {"temperature": (26.506000518798828, 2.7899999618530273), "pressure": (9.5, 1998.0)},
+    ),
+    "argo/argopydata_D6901929_001D.nc": (
+        346,
+        {"temperature": (10.111000061035156, 5.822999954223633), "pressure": (12.4, 1006.3)},
+    ),
+    "argo/argopydata_13857_prof.nc": (140 * 113, {"temperature": (22.235000610351562, np.nan)}),
+    "argo/argopydata_2901780_prof.nc": (84 * 85, {"temperature": (20.638999938964844, np.nan)}),
+    "argo/argopydata_3902131_Sprof.nc": (162 * 800, {"temperature": (28.41900062561035, np.nan)}),
+    # the first record is all zero (sensors off): NaN, record_qc = 4
+    "glider/oceglider_ga_538-20151124T1730-delayed.nc": (
+        14155,
+        {"temperature": (np.nan, 2.8255999088287354), "pressure": (np.nan, 978.030029296875)},
+    ),
+    "glider/seagliderOG1_p0050003_20080606.nc": (
+        598,
+        {"temperature": (11.254052299818227, 10.878903722499146)},
     ),
 }
 
@@ -236,7 +292,15 @@ REFUSED = {
     # Slocum segments whose science CTD logged nothing
     "slocum/01600001.ebd": "no sci_water_temp records in 01600001.ebd, 01600001.dbd",
     "slocum/01600001.dcd": "no sci_water_temp records in 01600001.ecd, 01600001.dcd",
+    "slocum/01600001.dbd": "no sci_water_temp records in 01600001.ebd, 01600001.dbd",
+    "slocum/01600001.ecd": "no sci_water_temp records in 01600001.ecd, 01600001.dcd",
     "slocum/maria-997-2022-164-7-17.sbd": "no sci_water_temp records",
+    # RBRsolo: temperature only
+    "rsk/oceissues562_sample.rsk": "needs a temperature and a depth or pressure channel",
+    # SBE37 SeaTerm upload: no channel names (columns T, C, P, S, date, time by convention)
+    "cnv/ecofoci_sbe37_wpress.cnv": "no '# name N = ...' channel lines",
+    # IOS 'shell' format: not read yet
+    "other/odp_ios_2015-018-0008.ctd": "no '\\*END\\*' line",
 }
 
 #: Header repairs each file needs (a FileHeaderWarning each).
@@ -268,13 +332,15 @@ def _params(table, held_back):
 def _check_read(zoo, rel):
     n, values = READ[rel]
     ds = _read(zoo / rel, rel)
-    assert ds.sizes["sample"] == n
+    assert ds["temperature"].size == n
     for var, (first, last) in values.items():
-        v = ds[var].values
+        v = ds[var].values.ravel()
         np.testing.assert_allclose([v[0], v[-1]], [first, last], rtol=1e-7, atol=1e-12)
     for key in ("latitude", "longitude"):  # absent or a number, never ''
         assert key not in ds.attrs or isinstance(ds.attrs[key], float)
-    ctdkit.validate_profile(ds)
+    with warnings.catch_warnings():  # Argo: temperature at levels without pressure
+        warnings.simplefilter("ignore", ctdkit.exceptions.ImplausibleValueWarning)
+        ctdkit.validate_profile(ds)
 
 
 @pytest.fixture(scope="module")
@@ -299,13 +365,13 @@ def test_zoo_refused_by_name(zoo, rel):
     assert str(zoo / rel) in str(err.value)
 
 
-def test_zoo_table_covers_every_cnv(zoo):
+def test_zoo_table_covers_every_file(zoo):
     on_disk = {
         str(p.relative_to(zoo))
         for p in zoo.rglob("*")
-        if p.suffix.lower() in (".cnv", ".pcnv", ".ros")
+        if p.is_file() and p.suffix not in (".md", ".tsv", ".cac")
     }
-    assert on_disk <= set(READ) | set(REFUSED) | {"cnv/ecofoci_sbe37_wpress.cnv"}
+    assert on_disk == set(READ) | set(REFUSED)
 
 
 def test_slocum_pair_has_gps_and_cache_is_found_or_named(zoo, tmp_path):

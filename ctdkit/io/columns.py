@@ -21,7 +21,16 @@ from ctdkit.io._common import (
 )
 from ctdkit.io._finish import finish_cast
 
-__all__ = ["ALIASES", "TIME_UNITS", "columns_to_cast", "numeric_time", "unit_factor"]
+__all__ = [
+    "ALIASES",
+    "RECORD_QC_ATTRS",
+    "TIME_UNITS",
+    "columns_to_cast",
+    "nmea_degrees",
+    "numeric_time",
+    "unit_factor",
+    "zero_records",
+]
 
 #: Recognised column names (compared lower-case, units in brackets removed), in priority order.
 ALIASES: Mapping[str, tuple[str, ...]] = {
@@ -242,6 +251,12 @@ def columns_to_cast(
         if np.any(np.diff(tt[np.isfinite(tt)]) < 0):  # NaT records do not force a sort
             order = np.argsort(tt, kind="stable")
             history.append("samples sorted into time order")
+    zero = zero_records(core)
+    if zero.any():
+        core = {k: np.where(zero, np.nan, v) for k, v in core.items()}
+        extra["record_qc"] = np.where(zero, 4, 1).astype(np.int8)
+        extra_attrs["record_qc"] = dict(RECORD_QC_ATTRS)
+        history.append(f"{int(zero.sum())} all-zero records (sensor off) set NaN, record_qc = 4")
     if time_qc is not None:
         extra["time_qc"] = time_qc
         extra_attrs["time_qc"] = {
@@ -405,6 +420,28 @@ def _with_date(table: Mapping[str, Any], column: str) -> tuple[Any, str | None]:
         return values, None
     date = np.asarray(table[dates[0]]).astype(str)
     return np.char.add(np.char.add(date, " "), values.astype(str)), dates[0]
+
+
+#: Attributes of ``record_qc`` (records a logger wrote with its sensors off).
+RECORD_QC_ATTRS = {
+    "long_name": "record quality flag",
+    "flag_values": np.array([1, 4], dtype=np.int8),
+    "flag_meanings": "good all_zero_or_unset_clock",
+}
+
+
+def zero_records(core: Mapping[str, np.ndarray]) -> np.ndarray:
+    """Records whose every canonical value is exactly 0 (a logger writing with its sensors off).
+
+    Examples
+    --------
+    >>> zero_records({"temperature": np.array([0.0, 9.1]), "pressure": np.array([0.0, 0.0])})
+    array([ True, False])
+    """
+    arrays = [np.asarray(v, dtype=float) for v in core.values()]
+    if len(arrays) < 2:  # a single channel at 0 can be a real value (0 °C)
+        return np.zeros(len(arrays[0]) if arrays else 0, dtype=bool)
+    return np.logical_and.reduce([a == 0 for a in arrays])
 
 
 def nmea_degrees(values: np.ndarray, kind: str) -> np.ndarray:

@@ -10,6 +10,7 @@ import xarray as xr
 from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike
 from ctdkit.io._finish import finish_cast
+from ctdkit.io.columns import RECORD_QC_ATTRS, zero_records
 
 __all__ = ["SLOCUM_EXTENSIONS", "find_cache", "read_slocum"]
 
@@ -154,21 +155,13 @@ def read_slocum(
             "expected a Slocum segment with a science CTD"
         )
     gps = [core.pop(k, None) for k in ("_gps_t", "_lat", "_lon")]
-    bad = (time < _EPOCH_GUARD) | (
-        (core["temperature"] == 0) & (core["pressure"] == 0) & (core["conductivity"] == 0)
-    )
+    bad = (time < _EPOCH_GUARD) | zero_records(core)
     for k in core:
         core[k] = np.where(bad, np.nan, core[k])
     extra: dict[str, np.ndarray] = {
         "record_qc": np.where(bad, 4, 1).astype(np.int8),
     }
-    var_attrs = {
-        "record_qc": {
-            "long_name": "CTD record quality flag",
-            "flag_values": np.array([1, 4], dtype=np.int8),
-            "flag_meanings": "good all_zero_or_before_1971",
-        }
-    }
+    var_attrs = {"record_qc": dict(RECORD_QC_ATTRS)}
     lat0 = lon0 = None
     if gps[0] is not None and gps[0].size:
         gt, glat, glon = gps
