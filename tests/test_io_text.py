@@ -303,3 +303,30 @@ def test_numeric_time_unit_unknown_or_unset_clock(tmp_path, run_cli):
     assert np.isnat(ds["time"].values[1]) and ds["depth"].values.tolist() == [1.0, 2.0, 3.0]
     r = run_cli("read", p, "--var", "time=time", "--time-units", "nope")
     assert r.returncode == 1 and "time_units 'nope' not understood" in r.stderr
+
+
+@pytest.mark.parametrize(
+    "date_column, dates, first",
+    [
+        ("Date (dd/mm/yyyy)", ("10/06/2023", "10/06/2023"), "2023-06-10"),  # named order
+        ("Date (mm/dd/yy)", ("02/03/17", "02/03/17"), "2017-02-03"),
+        ("Date", ("26/07/2018", "26/07/2018"), "2018-07-26"),  # a day above 12
+        ("Date", ("07/26/2018", "07/26/2018"), "2018-07-26"),
+        ("Date", ("10.06.2023", "10.06.2023"), "2023-06-10"),  # dots: day first
+    ],
+)
+def test_date_and_time_of_day_columns_by_rule(tmp_path, date_column, dates, first):
+    p = tmp_path / "log.csv"
+    p.write_text(
+        f"{date_column},Time,Depth,Temp\n{dates[0]},09:46:22,1,8.2\n{dates[1]},09:46:23,2,8.1\n"
+    )
+    ds = ctdkit.read(p)
+    assert str(ds["time"].values[0]).startswith(f"{first}T09:46:22")
+
+
+def test_ambiguous_dates_warn(tmp_path):
+    p = tmp_path / "log.csv"
+    p.write_text("Date,Time,Depth,Temp\n10/06/2023,09:46:22,1,8.2\n")
+    with pytest.warns(ctdkit.exceptions.FileHeaderWarning, match="day/month or month/day"):
+        ds = ctdkit.read(p)
+    assert str(ds["time"].values[0]).startswith("2023-10-06")

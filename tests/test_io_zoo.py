@@ -307,6 +307,7 @@ REFUSED = {
 HEADER_WARNINGS = {
     "cnv/gapctd_SBE19plus_01908106_2023_06_19_0001.cnv": "not 0…n-1",
     "cnv/odp_nafc_car031_2023_095.pcnv": "'# nquan = 22' but 23 '# name' lines",
+    "other/oce_saiv.txt": "'10/06/2023' can be day/month or month/day",
 }
 
 

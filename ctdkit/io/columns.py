@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import warnings
 from collections.abc import Mapping
 from typing import Any
 
@@ -10,7 +11,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ctdkit.exceptions import FileFormatError
+from ctdkit.exceptions import FileFormatError, FileHeaderWarning
 from ctdkit.io._common import (
     PathLike,
     find_column,
@@ -217,7 +218,7 @@ def columns_to_cast(
             if date_col:
                 history.append(f"time <- columns {date_col!r} + {column!r} (date and time of day)")
                 mapping["date"] = date_col
-            time = _times(values, column, path)
+            time = _times(values, date_col or column, path)
     lat = latitude
     lon = None
     for key in ("latitude", "longitude"):
@@ -487,12 +488,49 @@ def _numeric(values: Any, column: str, path: PathLike) -> np.ndarray:
     return out.to_numpy(dtype=np.float64)
 
 
+_NUMERIC_DATE = re.compile(r"\s*(\d{1,2})([/.\-])(\d{1,2})[/.\-](\d{2,4})\b")
+
+
+def day_first(values: Any, column: str, path: PathLike) -> bool | None:
+    """Order of ``NN/NN/YYYY`` dates: True day/month, False month/day, None not such dates.
+
+    By rule: an order named in the column (``Date (mm/dd/yy)``), else a field
+    above 12, else ``dd.mm.yyyy`` (dots: European), else ambiguous — read as
+    month/day with a :class:`~ctdkit.exceptions.FileHeaderWarning`.
+    """
+    name = column.lower()
+    if re.search(r"dd[/.\-]mm", name):
+        return True
+    if re.search(r"mm[/.\-]dd", name):
+        return False
+    found = [_NUMERIC_DATE.match(str(v)) for v in np.asarray(values)[:2000]]
+    found = [m for m in found if m]
+    if not found:
+        return None
+    if any(int(m.group(1)) > 12 for m in found):
+        return True
+    if any(int(m.group(3)) > 12 for m in found):
+        return False
+    if found[0].group(2) in ".-":  # 'dd.mm.yyyy' (European)
+        return True
+    warnings.warn(
+        f"{path}: dates in {column!r} such as {found[0].group(0).strip()!r} can be "
+        "day/month or month/day; read as month/day (name the order in the column, "
+        "e.g. 'Date (dd/mm/yyyy)')",
+        FileHeaderWarning,
+        stacklevel=4,
+    )
+    return False
+
+
 def _times(values: Any, column: str, path: PathLike) -> np.ndarray:
     arr = np.asarray(values)
     if np.issubdtype(arr.dtype, np.datetime64):
         return arr.astype("datetime64[ns]")
+    first = day_first(arr, column, path)
     try:
-        return np.asarray(pd.to_datetime(arr, utc=True).tz_localize(None), dtype="datetime64[ns]")
+        stamps = pd.to_datetime(arr, utc=True, dayfirst=bool(first), format="mixed")
+        return np.asarray(stamps.tz_localize(None), dtype="datetime64[ns]")
     except (ValueError, TypeError) as exc:
         raise FileFormatError(
             f"{path}: time column {column!r}: cannot read dates ({exc}); expected ISO 8601"
