@@ -434,13 +434,17 @@ RECORD_QC_ATTRS = {
 def zero_records(core: Mapping[str, np.ndarray]) -> np.ndarray:
     """Records whose every canonical value is exactly 0 (a logger writing with its sensors off).
 
+    Needs at least three channels: 0 °C at 0 m (or 0 dbar) is a real sample
+    under ice, 0 °C at 0 dbar with conductivity 0 S/m is not.
+
     Examples
     --------
-    >>> zero_records({"temperature": np.array([0.0, 9.1]), "pressure": np.array([0.0, 0.0])})
+    >>> zero_records({"temperature": np.array([0.0, 9.1]), "pressure": np.array([0.0, 0.0]),
+    ...               "conductivity": np.array([0.0, 3.2])})
     array([ True, False])
     """
     arrays = [np.asarray(v, dtype=float) for v in core.values()]
-    if len(arrays) < 2:  # a single channel at 0 can be a real value (0 °C)
+    if len(arrays) < 3:
         return np.zeros(len(arrays[0]) if arrays else 0, dtype=bool)
     return np.logical_and.reduce([a == 0 for a in arrays])
 
