@@ -390,6 +390,8 @@ def test_slocum_pair_has_gps_and_cache_is_found_or_named(zoo, tmp_path):
         warnings.simplefilter("ignore", ctdkit.exceptions.MissingLatitudeWarning)
         ds = ctdkit.read(lone, cache=zoo / "slocum" / "cac")
     assert ds.sizes["sample"] == 332
+    # each yo a leg: five dives and five climbs to 157 m in this segment
+    assert ds["leg_direction"].values.tolist() == ["down", "up"] * 5
 
 
 # ----------------------------------------------------------------------------- peers

@@ -11,6 +11,7 @@ from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike
 from ctdkit.io._finish import finish_cast
 from ctdkit.io.columns import RECORD_QC_ATTRS, zero_records
+from ctdkit.profile import split_legs
 
 __all__ = ["SLOCUM_EXTENSIONS", "find_cache", "read_slocum"]
 
@@ -93,7 +94,8 @@ def read_slocum(
         and ``gps_latitude``/``gps_longitude`` interpolated on the CTD times
         (from ``m_gps_lat/lon``, else ``m_lat/lon``).  Records that are all zero
         or stamped before 1971 (an unset clock) are kept but NaN and flagged
-        ``record_qc = 4``.
+        ``record_qc = 4``.  Each yo (dive or climb) is a leg: ``leg`` and
+        ``leg_direction`` as :func:`ctdkit.split_legs` gives them.
 
     Raises
     ------
@@ -175,7 +177,7 @@ def read_slocum(
     t64 = np.full(time.shape, np.datetime64("NaT"), dtype="datetime64[ns]")
     ok = np.isfinite(stamps)
     t64[ok] = (stamps[ok] * 1e9).astype("int64").astype("datetime64[ns]")
-    return finish_cast(
+    ds = finish_cast(
         core,
         extra=extra,
         var_attrs=var_attrs,
@@ -188,3 +190,4 @@ def read_slocum(
         attrs={"featureType": "trajectory", "start_time_source": "CTD record time (UTC)"},
         history=[f"read_slocum: {', '.join(f.name for f in files)}", *history],
     )
+    return split_legs(ds)  # each dive or climb (yo) is a leg
