@@ -232,6 +232,24 @@ READ = {
             "pressure": (0.07029999978840351, 0.02940000034868717),
         },
     ),
+    # SBE37 SeaTerm upload (no '# name'): T, C, P, S by its status lines; 3 non-data lines
+    "cnv/ecofoci_sbe37_wpress.cnv": (
+        5382,
+        {
+            "temperature": (4.4372, 3.6519),
+            "pressure": (-0.094, 53.005),
+            "salinity": (0.0015, 32.0652),
+        },
+    ),
+    # IOS shell: channels and pad values from its tables
+    "other/odp_ios_2015-018-0008.ctd": (
+        249,
+        {
+            "temperature": (11.1290, 6.5440),
+            "pressure": (3.0, 253.0),
+            "salinity": (31.2291, 33.9128),
+        },
+    ),
     # other profilers, by the text-table rules
     "other/hyo2_aml_seacast_440_sample.csv": (  # [data] section; Date + Time columns joined
         4029,
@@ -297,10 +315,6 @@ REFUSED = {
     "slocum/maria-997-2022-164-7-17.sbd": "no sci_water_temp records",
     # RBRsolo: temperature only
     "rsk/oceissues562_sample.rsk": "needs a temperature and a depth or pressure channel",
-    # SBE37 SeaTerm upload: no channel names (columns T, C, P, S, date, time by convention)
-    "cnv/ecofoci_sbe37_wpress.cnv": "no '# name N = ...' channel lines",
-    # IOS 'shell' format: not read yet
-    "other/odp_ios_2015-018-0008.ctd": "no '\\*END\\*' line",
 }
 
 #: Header repairs each file needs (a FileHeaderWarning each).

@@ -57,7 +57,7 @@ def add_format(p: argparse.ArgumentParser) -> None:
         "--format",
         metavar="NAME",
         help="force the reader instead of detecting it: cnv, btl, castaway, csv, netcdf, wtr, "
-        "edf, slocum or rsk (ctdkit.io.FORMATS); FILE '-' reads standard input",
+        "edf, slocum, rsk or ios (ctdkit.io.FORMATS); FILE '-' reads standard input",
     )
     p.add_argument(
         "--cache",

@@ -21,6 +21,7 @@ from ctdkit._validation import check_choice
 from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, check_text, open_bytes
 from ctdkit.io.bottle import parse_btl, read_btl
+from ctdkit.io.ios import parse_ios, read_ios
 from ctdkit.io.netcdf import read_netcdf, write_netcdf
 from ctdkit.io.rbr import read_rsk
 from ctdkit.io.seabird import parse_cnv, read_cnv
@@ -37,6 +38,7 @@ __all__ = [
     "read_cnv",
     "read_csv",
     "read_edf",
+    "read_ios",
     "read_netcdf",
     "read_rsk",
     "read_slocum",
@@ -44,9 +46,9 @@ __all__ = [
     "write_netcdf",
 ]
 
-Format = Literal["cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum", "rsk"]
+Format = Literal["cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum", "rsk", "ios"]
 #: Formats :func:`read` knows (its ``format=`` choices).
-FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum", "rsk")
+FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum", "rsk", "ios")
 
 
 def detect_format(path: PathLike) -> str:
@@ -80,6 +82,8 @@ def _detect(raw: bytes, name: str, path: PathLike) -> str:
     head = raw[:20000].decode("latin-1")
     ext = name.lower().rsplit(".", 1)[-1] if "." in name else ""
     first = next((line for line in head.splitlines() if line.strip()), "")
+    if "*IOS HEADER VERSION" in head[:2000]:
+        return "ios"
     if ext == "btl" or re.search(r"^\s*Bottle\s+Date\b", head, flags=re.MULTILINE):
         return "btl"
     if "# name 0 =" in head or "*END*" in head or first.startswith(("* Sea-Bird", "*END*")):
@@ -118,8 +122,9 @@ def read(
         file has none and depth must come from pressure, a
         :class:`~ctdkit.exceptions.MissingLatitudeWarning` names the latitude
         assumed.
-    format : {'cnv', 'netcdf', 'csv', 'wtr', 'edf', 'castaway', 'btl', 'slocum', 'rsk'}, optional
-        Skip detection (:func:`detect_format`).
+    format : str, optional
+        One of :data:`FORMATS` ('cnv', 'btl', 'castaway', 'netcdf', 'csv', 'wtr', 'edf',
+        'slocum', 'rsk', 'ios'): skip detection (:func:`detect_format`).
     cache : str or path-like, optional
         Slocum only: folder of ``.cac`` caches (default ``cac/`` beside or above).
     time_units : str, optional
@@ -174,6 +179,8 @@ def read(
         text = raw.decode("latin-1")
     if fmt == "cnv":
         return parse_cnv(text, path=path, variables=variables, latitude=latitude)
+    if fmt == "ios":
+        return parse_ios(text, path=path, latitude=latitude)
     if fmt == "btl":
         return parse_btl(text, path=path, variables=variables, latitude=latitude)
     if fmt == "castaway":

@@ -449,8 +449,15 @@ def parse_cnv(
     lines = text.splitlines()
     h = parse_header(lines, path)
     if not h.channels:
+        upload = _sbe37_upload(lines, h, path)
+        if upload is not None:
+            return _to_cast(
+                h, upload[0], path=path, variables=variables, latitude=latitude, time=upload[1]
+            )
         raise FileFormatError(
-            f"{path}: header has no '# name N = ...' channel lines; expected a Sea-Bird .cnv"
+            f"{path}: line {h.end_line}: header has no '# name N = ...' channel lines; "
+            "expected a Sea-Bird .cnv (or a SeaTerm SBE37 upload with "
+            "'T, C, P, S, dd Mon yyyy, hh:mm:ss' lines)"
         )
     ncols = len(h.channels)
     body = lines[h.end_line :]
@@ -476,6 +483,49 @@ def parse_cnv(
     return _to_cast(h, table, path=path, variables=variables, latitude=latitude)
 
 
+_SBE37_LINE = re.compile(r"^\s*([-\d.,\s]+?),\s*(\d{1,2} \w{3} \d{4}),\s*(\d{2}:\d{2}:\d{2})\s*$")
+
+
+def _sbe37_upload(
+    lines: list[str], h: Header, path: PathLike
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Table and times of a SeaTerm SBE37 upload saved as .cnv (no '# name' lines), or None.
+
+    The SBE37 writes ``T, C[, P][, S][, SV], dd Mon yyyy, hh:mm:ss`` (ITS-90
+    °C, S/m, dbar, PSU, m/s); which optional fields are present is in its
+    status lines (``pressure S/N``, ``output salinity``, ``output sound
+    velocity``, each absent or ``do not …``).  The channels go into ``h``.
+    """
+    head = "\n".join(lines[: h.end_line]).lower()
+    data = [(k + 1, line) for k, line in enumerate(lines) if k >= h.end_line and line.strip()]
+    rows = [(k, _SBE37_LINE.match(line)) for k, line in data]
+    rows = [(k, m) for k, m in rows if m]
+    if "sbe37" not in head.replace("-", "").replace(" ", "") or not rows:
+        return None
+    names = [("t090C", "Temperature [ITS-90, deg C]"), ("c0S/m", "Conductivity [S/m]")]
+    if "pressure s/n" in head:
+        names.append(("prdM", "Pressure, Strain Gauge [db]"))
+    if re.search(r"(?<!not )output salinity", head):
+        names.append(("sal00", "Salinity, Practical [PSU]"))
+    if re.search(r"(?<!not )output sound velocity", head):
+        names.append(("svCM", "Sound Velocity [Chen-Millero, m/s]"))
+    table = parse_table(
+        [m.group(1).replace(",", " ") for _, m in rows],
+        np.array([k for k, _ in rows]),
+        len(names),
+        path=path,
+    )
+    h.channels = [replace(classify_channel(j, *n), column=j) for j, n in enumerate(names)]
+    h.attrs["channels_from"] = "SBE37 SeaTerm upload (channels from the instrument's status lines)"
+    stamps = pd.to_datetime(
+        [f"{m.group(2)} {m.group(3)}" for _, m in rows], format="%d %b %Y %H:%M:%S"
+    )
+    if not h.start_time_utc:  # the instrument's own clock beats the PC's upload time
+        h.start_time = pd.Timestamp(stamps[0])
+        h.start_time_source = "instrument clock (first sample; time zone not stated)"
+    return table, np.asarray(stamps, dtype="datetime64[ns]")
+
+
 def _to_cast(
     h: Header,
     table: np.ndarray,
@@ -483,6 +533,7 @@ def _to_cast(
     path: PathLike,
     variables: Mapping[str, str] | None,
     latitude: float | None,
+    time: np.ndarray | None = None,
 ) -> xr.Dataset:
     channels = h.channels
     names_all = [c.short for c in channels]
@@ -542,7 +593,6 @@ def _to_cast(
             f"{path}: no depth or pressure channel; channels found: {names_all} "
             "(map one with variables={'depth': COLUMN})"
         )
-    time = None
     if "time" in data:
         tcol = data.pop("time")
         tchan = next(c for c in channels if assigned.get(c.column) == "time")
