@@ -216,7 +216,8 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
         if line.strip() == "*END*":
             h.end_line = i + 1
             break
-        if line.startswith("# name"):
+        hash_line = line[:1] == "#"  # cheap dispatch: most header lines start with '*'
+        if hash_line and line.startswith("# name"):
             m = _NAME_RE.match(line)
             if not m:
                 raise FileFormatError(
@@ -224,14 +225,14 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
                     "expected '# name N = short: long [unit]'"
                 )
             h.channels.append(classify_channel(int(m.group(1)), m.group(2), m.group(3) or ""))
-        elif line.startswith("# span"):
+        elif hash_line and line.startswith("# span"):
             m = re.match(r"#\s*span\s+(\d+)\s*=\s*([^,]+),\s*(\S+)", line)
             if m:
                 try:
                     h.spans[int(m.group(1))] = (float(m.group(2)), float(m.group(3)))
                 except ValueError:
                     pass
-        elif line.startswith("# interval"):
+        elif hash_line and line.startswith("# interval"):
             m = re.match(r"#\s*interval\s*=\s*(\w+)\s*:\s*(\S+)", line)
             try:
                 if m:
@@ -239,20 +240,20 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
                     h.attrs["interval_unit"] = m.group(1)
             except ValueError:
                 pass
-        elif line.startswith("# nquan"):
+        elif hash_line and line.startswith("# nquan"):
             nquan = int(_value(line)) if _value(line).isdigit() else None
-        elif line.startswith("# start_time"):
+        elif hash_line and line.startswith("# start_time"):
             value = _value(line)
             h.attrs["start_time_header"] = value
             h.clock = _parse_time(value)
             label = re.search(r"\[([^\]]*)\]", value)
             header_label = label.group(1).lower() if label else ""
-        elif line.startswith("# bad_flag"):
+        elif hash_line and line.startswith("# bad_flag"):
             try:
                 h.bad_flag = float(_value(line))
             except ValueError:
                 pass
-        elif re.match(r"#\s*<", line):
+        elif hash_line and not h.channels and "<" in line and re.match(r"#\s*<", line):
             for tag, args, text in _XML_RE.findall(line):
                 if tag == "Column":
                     xml_column = dict(re.findall(r"(\w+)='([^']*)'", args))
