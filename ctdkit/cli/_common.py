@@ -159,6 +159,28 @@ def add_input(p: argparse.ArgumentParser, *, builtin: bool = True, required: boo
     p.add_argument(
         "--cast", type=INDEX, metavar="N", help="cast number (0, 1, …) for files with several casts"
     )
+    add_format(p)
+
+
+def add_format(p: argparse.ArgumentParser) -> None:
+    """Add ``--format`` (force a reader; FILE ``-`` is standard input)."""
+    p.add_argument(
+        "--format",
+        metavar="NAME",
+        help="force the reader instead of detecting it: cnv, btl, castaway, csv, netcdf, wtr, "
+        "edf, slocum, rsk or ios (ctdkit.io.FORMATS); FILE '-' reads standard input",
+    )
+    p.add_argument(
+        "--cache",
+        metavar="DIR",
+        help="Slocum glider .cac cache folder (default: cac/ beside or above)",
+    )
+    p.add_argument(
+        "--time-units",
+        metavar="UNIT",
+        help="unit of a numeric time column (--var time=COLUMN): unix, unix_ms, datenum, "
+        "timeJ, timeS or '<seconds|days> since <date>'; default told from the values",
+    )
 
 
 def add_overwrite(p: argparse.ArgumentParser) -> None:
@@ -278,12 +300,16 @@ def load_input(args: argparse.Namespace) -> xr.Dataset:
 
         ds = datasets.load(profile)
     elif args.file:
-        from ctdkit.io import read
+        from ctdkit.io import read, read_stdin
 
-        ds = read(
+        reader = read_stdin if args.file == "-" else read
+        ds = reader(
             args.file,
             variables=parse_var_map(args.var) or None,
             latitude=args.latitude,
+            format=getattr(args, "format", None),
+            cache=getattr(args, "cache", None),
+            time_units=getattr(args, "time_units", None),
         )
     else:
         raise ValueError("no input: give FILE or --profile NAME")

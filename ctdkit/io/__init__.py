@@ -10,32 +10,45 @@ the CF netCDF that :func:`read` reads back without loss.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Literal
 
 import xarray as xr
 
 from ctdkit._validation import check_choice
+from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, check_text, open_bytes
+from ctdkit.io.bottle import parse_btl, read_btl
+from ctdkit.io.ios import parse_ios, read_ios
 from ctdkit.io.netcdf import read_netcdf, write_netcdf
+from ctdkit.io.rbr import read_rsk
 from ctdkit.io.seabird import parse_cnv, read_cnv
-from ctdkit.io.text import parse_csv, read_csv, read_edf, read_wtr
+from ctdkit.io.slocum import SLOCUM_EXTENSIONS, read_slocum
+from ctdkit.io.text import parse_castaway, parse_csv, read_castaway, read_csv, read_edf, read_wtr
 
 __all__ = [
     "FORMATS",
     "detect_format",
     "read",
+    "read_stdin",
+    "read_btl",
+    "read_castaway",
     "read_cnv",
     "read_csv",
     "read_edf",
+    "read_ios",
     "read_netcdf",
+    "read_rsk",
+    "read_slocum",
     "read_wtr",
     "write_netcdf",
 ]
 
-Format = Literal["cnv", "netcdf", "csv", "wtr", "edf"]
+Format = Literal["cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum", "rsk", "ios"]
 #: Formats :func:`read` knows (its ``format=`` choices).
-FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf")
+FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum", "rsk", "ios")
 
 
 def detect_format(path: PathLike) -> str:
@@ -60,12 +73,23 @@ def detect_format(path: PathLike) -> str:
 def _detect(raw: bytes, name: str, path: PathLike) -> str:
     if raw[:3] == b"CDF" or raw[:4] == b"\x89HDF":
         return "netcdf"
+    ext = name.lower().rsplit(".", 1)[-1] if "." in name else ""
+    if raw[:10] == b"dbd_label:" or ext in SLOCUM_EXTENSIONS:
+        return "slocum"
+    if raw[:16] == b"SQLite format 3\x00":
+        return "rsk"
     check_text(raw, path)
     head = raw[:20000].decode("latin-1")
     ext = name.lower().rsplit(".", 1)[-1] if "." in name else ""
     first = next((line for line in head.splitlines() if line.strip()), "")
+    if "*IOS HEADER VERSION" in head[:2000]:
+        return "ios"
+    if ext == "btl" or re.search(r"^\s*Bottle\s+Date\b", head, flags=re.MULTILINE):
+        return "btl"
     if "# name 0 =" in head or "*END*" in head or first.startswith(("* Sea-Bird", "*END*")):
         return "cnv"
+    if first.startswith("% Device") or (first.startswith("% ") and "% Cast time" in head):
+        return "castaway"
     if first.lstrip().startswith("// MK21") or ext == "edf":
         return "edf"
     if first.split("\t")[0].strip().lower() == "datetime" and "wtr_" in first.lower():
@@ -81,6 +105,8 @@ def read(
     variables: Mapping[str, str] | None = None,
     latitude: float | None = None,
     format: Format | None = None,
+    cache: PathLike | None = None,
+    time_units: str | None = None,
 ) -> xr.Dataset:
     r"""Read any cast file ctdkit supports into the ctdkit data model.
 
@@ -96,8 +122,14 @@ def read(
         file has none and depth must come from pressure, a
         :class:`~ctdkit.exceptions.MissingLatitudeWarning` names the latitude
         assumed.
-    format : {'cnv', 'netcdf', 'csv', 'wtr', 'edf'}, optional
-        Skip detection (:func:`detect_format`).
+    format : str, optional
+        One of :data:`FORMATS` ('cnv', 'btl', 'castaway', 'netcdf', 'csv', 'wtr', 'edf',
+        'slocum', 'rsk', 'ios'): skip detection (:func:`detect_format`).
+    cache : str or path-like, optional
+        Slocum only: folder of ``.cac`` caches (default ``cac/`` beside or above).
+    time_units : str, optional
+        CSV only: unit of a numeric time column (``'unix'``, ``'datenum'``,
+        ``'days since 2020-01-01'`` … see :func:`ctdkit.io.columns.numeric_time`).
 
     Returns
     -------
@@ -128,6 +160,14 @@ def read(
     fmt = format or _detect(raw, name, path)
     if fmt == "netcdf":
         return read_netcdf(path, variables=variables, latitude=latitude)
+    if fmt == "slocum":
+        return read_slocum(path, cache=cache, latitude=latitude)
+    if fmt == "rsk":
+        with open(path, "rb") as head:
+            plain = head.read(16) == raw[:16]
+        if not plain:
+            raise FileFormatError(f"{path}: a compressed .rsk: decompress it first (SQLite)")
+        return read_rsk(path, latitude=latitude)
     if fmt == "wtr":
         return read_wtr(path)
     if fmt == "edf":
@@ -139,4 +179,51 @@ def read(
         text = raw.decode("latin-1")
     if fmt == "cnv":
         return parse_cnv(text, path=path, variables=variables, latitude=latitude)
-    return parse_csv(text, path=path, variables=variables, latitude=latitude)
+    if fmt == "ios":
+        return parse_ios(text, path=path, latitude=latitude)
+    if fmt == "btl":
+        return parse_btl(text, path=path, variables=variables, latitude=latitude)
+    if fmt == "castaway":
+        return parse_castaway(text, path=path, variables=variables, latitude=latitude)
+    return parse_csv(text, path=path, variables=variables, latitude=latitude, time_units=time_units)
+
+
+def read_stdin(
+    path: PathLike = "-",
+    *,
+    variables: Mapping[str, str] | None = None,
+    latitude: float | None = None,
+    format: Format | None = None,
+    cache: PathLike | None = None,
+    time_units: str | None = None,
+) -> xr.Dataset:
+    """Read a cast file from standard input (the CLI's FILE ``-``); see :func:`read`.
+
+    The bytes are spooled to a temporary file (netCDF and compressed input
+    need random access), read with :func:`read` and the temporary file removed;
+    ``source_file`` is ``'-'`` (standard input).
+    """
+    import shutil
+    import sys
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="ctdkit-stdin-") as tmp:
+        spool = Path(tmp) / "stdin"
+        with spool.open("wb") as out:
+            shutil.copyfileobj(sys.stdin.buffer, out)
+        if spool.stat().st_size == 0:
+            raise FileFormatError("-: standard input is empty; expected a cast file")
+        try:
+            ds = read(
+                spool,
+                variables=variables,
+                latitude=latitude,
+                format=format,
+                cache=cache,
+                time_units=time_units,
+            )
+        except FileFormatError as exc:  # name standard input, not the spool file
+            raise FileFormatError(str(exc).replace(str(spool), str(path))) from None
+        ds.load()
+    ds.attrs["source_file"] = str(path)
+    return ds

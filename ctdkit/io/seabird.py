@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import re
+import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from datetime import datetime
 from typing import Any
 
 import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ctdkit.exceptions import FileFormatError
+from ctdkit.exceptions import FileFormatError, FileHeaderWarning
 from ctdkit.io._common import (
     PathLike,
     parse_table,
@@ -20,8 +22,17 @@ from ctdkit.io._common import (
     unique_name,
 )
 from ctdkit.io._finish import finish_cast
+from ctdkit.io.positions import parse_lat_lon
 
-__all__ = ["Channel", "classify_channel", "parse_cnv", "read_cnv"]
+__all__ = [
+    "Channel",
+    "Header",
+    "classify_channel",
+    "local_time_text",
+    "parse_cnv",
+    "parse_header",
+    "read_cnv",
+]
 
 #: IPTS-68 to ITS-90: T90 = T68 / 1.00024 (Saunders 1990).
 T68_FACTOR = 1.00024
@@ -38,7 +49,7 @@ class Channel:
     Attributes
     ----------
     index : int
-        Column number.
+        Column number as declared by the ``# name N`` line.
     short, long, unit : str
         Sea-Bird short name, long name and unit (text in brackets).
     kind : str or None
@@ -49,6 +60,9 @@ class Channel:
         Multiply by this to get canonical units.
     note : str
         Conversion applied (for ``history``), '' if none.
+    column : int
+        Position of the column in the data table: the order of the ``# name``
+        lines (equal to ``index`` in a well-formed header); -1 until placed.
     """
 
     index: int
@@ -59,9 +73,25 @@ class Channel:
     secondary: bool = False
     factor: float = 1.0
     note: str = ""
+    column: int = -1
 
 
 _NAME_RE = re.compile(r"^#\s*name\s+(\d+)\s*=\s*([^:]*?)\s*(?::\s*(.*))?$")
+# Fathom (Sea-Bird's newer software) lists its columns as XML in '#' lines instead.
+_XML_RE = re.compile(r"<(Column|Name|Units|Type|BadFlag)\b([^>]*)>([^<]*)")
+#: Bad-flag value SeaSoft and Fathom write when the header does not say (-9.990e-29).
+DEFAULT_BAD_FLAG = -9.990e-29
+
+
+def _fathom_channel(fields: dict[str, str]) -> Channel:
+    """A channel from a Fathom ``<Column>`` element (Name, Units, Type)."""
+    name, unit, kind = fields.get("Name", ""), fields.get("Units", ""), fields.get("Type", "")
+    if kind.upper().startswith(("ITS", "IPTS")):
+        unit = f"{kind}, {unit}"
+    elif kind:
+        name = f"{name}, {kind}"
+    long = f"{name} [{unit}]" if unit else name
+    return classify_channel(int(fields["Number"]), fields["ID"], long)
 
 
 def classify_channel(index: int, short: str, long: str) -> Channel:
@@ -127,34 +157,27 @@ def classify_channel(index: int, short: str, long: str) -> Channel:
     return Channel(index, s, long.strip(), unit, kind, secondary, factor, note)
 
 
-def _parse_lat_lon(text: str, positive: str, negative: str) -> float | None:
-    """'39 16.23 N', 'N44 41.056', 'w63 38.633', '-44.5' -> decimal degrees."""
-    t = text.strip().upper()
-    hemi = re.findall(r"[NSEW]", t)
-    nums = re.findall(r"[-+]?\d+(?:\.\d+)?", t)
-    if not nums or len(nums) > 3 or (hemi and hemi[0] not in positive + negative):
-        return None
-    parts = [float(x) for x in nums]
-    value = abs(parts[0]) + sum(p / 60**k for k, p in enumerate(parts[1:], start=1))
-    if parts[0] < 0 or (hemi and hemi[0] in negative):
-        value = -value
-    return value
-
-
 _DATE_FORMATS = ("%b %d %Y %H:%M:%S", "%b %d %Y %H:%M", "%d/%m/%Y %H:%M", "%d/%m/%Y %H:%M:%S")
 
 
 def _parse_time(text: str) -> pd.Timestamp | None:
     t = re.sub(r"\[.*?\]", "", text).strip()
     t = " ".join(t.split())
+    # SeaSoft 4.x wrote years after 1999 as 1900 + n: 'May 10 107 16:11:52' is 2007.
+    t = re.sub(r"^(\w{3} \d{1,2}) (1\d\d) ", lambda m: f"{m[1]} {1900 + int(m[2])} ", t)
     for fmt in _DATE_FORMATS:
-        try:
-            stamp = pd.to_datetime(t, format=fmt)
+        try:  # datetime.strptime: 20× faster than pandas for one value
+            return pd.Timestamp(datetime.strptime(t, fmt))
         except (ValueError, OverflowError):
             continue
-        if not pd.isna(stamp):  # '' parses as NaT
-            return pd.Timestamp(stamp)
     return None
+
+
+def _float_or_none(text: str) -> float | None:
+    try:
+        return float(text)
+    except ValueError:
+        return None
 
 
 def _value(line: str) -> str:
@@ -163,7 +186,9 @@ def _value(line: str) -> str:
 
 
 @dataclass
-class _Header:
+class Header:
+    """What :func:`parse_header` reads from a Sea-Bird header (``.cnv``, ``.btl``, ``.ros``)."""
+
     channels: list[Channel] = field(default_factory=list)
     attrs: dict[str, Any] = field(default_factory=dict)
     spans: dict[int, tuple[float, float]] = field(default_factory=dict)
@@ -171,19 +196,28 @@ class _Header:
     latitude: float | None = None
     longitude: float | None = None
     start_time: pd.Timestamp | None = None
+    start_time_source: str = ""
+    start_time_utc: bool = False
+    clock: pd.Timestamp | None = None  # '# start_time': origin of timeS/timeJ channels
     end_line: int = 0
 
 
-def _parse_header(lines: list[str], path: PathLike) -> _Header:
-    h = _Header()
+def parse_header(lines: list[str], path: PathLike) -> Header:
+    """Read a Sea-Bird header (up to ``*END*``): channels, position, times, bad flag."""
+    h = Header()
     user_positional: list[str] = []
-    nmea_time = system_time = None
+    xml_channels: list[Channel] = []
+    xml_column: dict[str, str] = {}
+    nquan: int | None = None
+    nmea_time = system_time = upload_time = None
+    header_label = ""
     for i, raw in enumerate(lines):
         line = raw.rstrip("\r\n")
         if line.strip() == "*END*":
             h.end_line = i + 1
             break
-        if line.startswith("# name"):
+        hash_line = line[:1] == "#"  # cheap dispatch: most header lines start with '*'
+        if hash_line and line.startswith("# name"):
             m = _NAME_RE.match(line)
             if not m:
                 raise FileFormatError(
@@ -191,14 +225,14 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
                     "expected '# name N = short: long [unit]'"
                 )
             h.channels.append(classify_channel(int(m.group(1)), m.group(2), m.group(3) or ""))
-        elif line.startswith("# span"):
+        elif hash_line and line.startswith("# span"):
             m = re.match(r"#\s*span\s+(\d+)\s*=\s*([^,]+),\s*(\S+)", line)
             if m:
                 try:
                     h.spans[int(m.group(1))] = (float(m.group(2)), float(m.group(3)))
                 except ValueError:
                     pass
-        elif line.startswith("# interval"):
+        elif hash_line and line.startswith("# interval"):
             m = re.match(r"#\s*interval\s*=\s*(\w+)\s*:\s*(\S+)", line)
             try:
                 if m:
@@ -206,15 +240,31 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
                     h.attrs["interval_unit"] = m.group(1)
             except ValueError:
                 pass
-        elif line.startswith("# start_time"):
+        elif hash_line and line.startswith("# nquan"):
+            nquan = int(_value(line)) if _value(line).isdigit() else None
+        elif hash_line and line.startswith("# start_time"):
             value = _value(line)
             h.attrs["start_time_header"] = value
-            h.start_time = _parse_time(value)
-        elif line.startswith("# bad_flag"):
+            h.clock = _parse_time(value)
+            label = re.search(r"\[([^\]]*)\]", value)
+            header_label = label.group(1).lower() if label else ""
+        elif hash_line and line.startswith("# bad_flag"):
             try:
                 h.bad_flag = float(_value(line))
             except ValueError:
                 pass
+        elif hash_line and not h.channels and "<" in line and re.match(r"#\s*<", line):
+            for tag, args, text in _XML_RE.findall(line):
+                if tag == "Column":
+                    xml_column = dict(re.findall(r"(\w+)='([^']*)'", args))
+                elif tag == "BadFlag" and h.bad_flag is None:
+                    h.bad_flag = _float_or_none(text)
+                elif xml_column:
+                    xml_column[tag] = text.strip()
+            if "</Column>" in line and {"Number", "ID"} <= set(xml_column):
+                if xml_column["Number"].isdigit():
+                    xml_channels.append(_fathom_channel(xml_column))
+                xml_column = {}
         elif line.startswith("**"):
             body = line[2:].strip()
             key, sep, value = body.partition(":")
@@ -223,11 +273,11 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
                 v = value.strip()
                 if k.startswith("lat"):
                     h.latitude = (
-                        h.latitude if h.latitude is not None else _parse_lat_lon(v, "N", "S")
+                        h.latitude if h.latitude is not None else parse_lat_lon(v, "N", "S")
                     )
                 elif k.startswith("lon"):
                     h.longitude = (
-                        h.longitude if h.longitude is not None else _parse_lat_lon(v, "E", "W")
+                        h.longitude if h.longitude is not None else parse_lat_lon(v, "E", "W")
                     )
                 h.attrs.setdefault(k, v)
             elif body:
@@ -235,15 +285,17 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
         elif line.startswith("*"):
             body = line[1:].strip()
             if body.startswith("NMEA Latitude"):
-                h.latitude = _parse_lat_lon(_value(body), "N", "S")
+                h.latitude = parse_lat_lon(_value(body), "N", "S")
             elif body.startswith("NMEA Longitude"):
-                h.longitude = _parse_lat_lon(_value(body), "E", "W")
+                h.longitude = parse_lat_lon(_value(body), "E", "W")
             elif body.startswith("NMEA UTC"):
                 nmea_time = _parse_time(_value(body))
                 h.attrs["nmea_utc"] = _value(body).strip()
             elif body.startswith("System UTC"):
                 system_time = _parse_time(_value(body))
                 h.attrs["system_utc"] = _value(body).strip()
+            elif body.lower().startswith("system upload time"):
+                upload_time = _parse_time(_value(body))
             elif body.startswith("Sea-Bird") and "instrument" not in h.attrs:
                 h.attrs["instrument"] = " ".join(body.replace("Data File:", "").split())
     else:
@@ -256,12 +308,73 @@ def _parse_header(lines: list[str], path: PathLike) -> _Header:
         # Positional '** 04 06.34 N' lines (no key): take one latitude and one longitude.
         for body in user_positional:
             if h.latitude is None and re.fullmatch(r"\d{1,2}\s+\d{1,2}(\.\d+)?\s*[NS]", body):
-                h.latitude = _parse_lat_lon(body, "N", "S")
+                h.latitude = parse_lat_lon(body, "N", "S")
             elif h.longitude is None and re.fullmatch(r"\d{1,3}\s+\d{1,2}(\.\d+)?\s*[EW]", body):
-                h.longitude = _parse_lat_lon(body, "E", "W")
-    if h.start_time is None:
-        h.start_time = nmea_time or system_time
+                h.longitude = parse_lat_lon(body, "E", "W")
+    if not h.channels and xml_channels:
+        h.channels = xml_channels
+        h.attrs["channels_from"] = "Fathom <Columns> header (no '# name' lines)"
+    h.channels = _place_channels(h.channels, nquan, path)
+    _choose_start_time(h, nmea_time, system_time, upload_time, header_label)
     return h
+
+
+def _place_channels(channels: list[Channel], nquan: int | None, path: PathLike) -> list[Channel]:
+    """Columns in the order of the ``# name`` lines; warn when the indices are not 0…n-1.
+
+    A header whose indices skip a number, repeat one or start at 1 still
+    describes its columns in order (the data table has one column per line),
+    so the order of the lines, never the declared number, places each column.
+    """
+    declared = [c.index for c in channels]
+    if declared != list(range(len(channels))):
+        repeats = sorted({i for i in declared if declared.count(i) > 1})
+        what = f"repeated {repeats}" if repeats else "not 0…n-1"
+        warnings.warn(
+            f"{path}: '# name' indices are {what} ({declared[:8]}"
+            f"{' …' if len(declared) > 8 else ''}); columns follow the order of the "
+            f"{len(channels)} '# name' lines",
+            FileHeaderWarning,
+            stacklevel=4,
+        )
+    if nquan is not None and channels and nquan != len(channels):
+        warnings.warn(
+            f"{path}: '# nquan = {nquan}' but {len(channels)} '# name' lines; "
+            "columns follow the '# name' lines",
+            FileHeaderWarning,
+            stacklevel=4,
+        )
+    return [replace(c, column=k) for k, c in enumerate(channels)]
+
+
+def _choose_start_time(
+    h: Header,
+    nmea: pd.Timestamp | None,
+    system: pd.Timestamp | None,
+    upload: pd.Timestamp | None,
+    header_label: str,
+) -> None:
+    """``start_time``: NMEA UTC, else System UTC, else the instrument's clock, else the upload.
+
+    Only the first two are UTC; a ``# start_time`` labelled ``[NMEA time …]``
+    or ``[System UTC …]`` is that clock (at the first scan) and replaces its
+    header line.  The others are clocks of unknown
+    time zone (instrument or PC), kept without a ``Z``.
+    """
+    if h.clock is not None and "nmea" in header_label:
+        nmea = h.clock  # that clock at the first scan ('first data scan') or the header
+    if h.clock is not None and "system utc" in header_label:
+        system = h.clock
+    choices = (
+        (nmea, "NMEA UTC", True),
+        (system, "System UTC", True),
+        (h.clock, "instrument clock ('# start_time'; time zone not stated)", False),
+        (upload, "System UpLoad Time (PC clock; time zone not stated)", False),
+    )
+    for stamp, source, utc in choices:
+        if stamp is not None:
+            h.start_time, h.start_time_source, h.start_time_utc = stamp, source, utc
+            return
 
 
 def read_cnv(
@@ -334,10 +447,17 @@ def parse_cnv(
 ) -> xr.Dataset:
     """Parse the text of a ``.cnv`` file (see :func:`read_cnv`)."""
     lines = text.splitlines()
-    h = _parse_header(lines, path)
+    h = parse_header(lines, path)
     if not h.channels:
+        upload = _sbe37_upload(lines, h, path)
+        if upload is not None:
+            return _to_cast(
+                h, upload[0], path=path, variables=variables, latitude=latitude, time=upload[1]
+            )
         raise FileFormatError(
-            f"{path}: header has no '# name N = ...' channel lines; expected a Sea-Bird .cnv"
+            f"{path}: line {h.end_line}: header has no '# name N = ...' channel lines; "
+            "expected a Sea-Bird .cnv (or a SeaTerm SBE37 upload with "
+            "'T, C, P, S, dd Mon yyyy, hh:mm:ss' lines)"
         )
     ncols = len(h.channels)
     body = lines[h.end_line :]
@@ -354,21 +474,66 @@ def parse_cnv(
             "truncated file? expected complete fixed-width lines"
         )
     table = parse_table(data_lines, numbers, ncols, path=path, fixed_width=11)
-    if h.bad_flag is not None:
-        bad = np.isclose(table, h.bad_flag, rtol=1e-6, atol=0.0)
-        for c in h.channels:
-            if c.kind != "flag":
-                table[bad[:, c.index], c.index] = np.nan
+    # the header's bad_flag, else SeaSoft's default (never a measured value)
+    flag = h.bad_flag if h.bad_flag is not None else DEFAULT_BAD_FLAG
+    bad = np.isclose(table, flag, rtol=1e-6, atol=0.0)
+    for c in h.channels:
+        if c.kind != "flag":
+            table[bad[:, c.column], c.column] = np.nan
     return _to_cast(h, table, path=path, variables=variables, latitude=latitude)
 
 
+_SBE37_LINE = re.compile(r"^\s*([-\d.,\s]+?),\s*(\d{1,2} \w{3} \d{4}),\s*(\d{2}:\d{2}:\d{2})\s*$")
+
+
+def _sbe37_upload(
+    lines: list[str], h: Header, path: PathLike
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Table and times of a SeaTerm SBE37 upload saved as .cnv (no '# name' lines), or None.
+
+    The SBE37 writes ``T, C[, P][, S][, SV], dd Mon yyyy, hh:mm:ss`` (ITS-90
+    °C, S/m, dbar, PSU, m/s); which optional fields are present is in its
+    status lines (``pressure S/N``, ``output salinity``, ``output sound
+    velocity``, each absent or ``do not …``).  The channels go into ``h``.
+    """
+    head = "\n".join(lines[: h.end_line]).lower()
+    data = [(k + 1, line) for k, line in enumerate(lines) if k >= h.end_line and line.strip()]
+    rows = [(k, _SBE37_LINE.match(line)) for k, line in data]
+    rows = [(k, m) for k, m in rows if m]
+    if "sbe37" not in head.replace("-", "").replace(" ", "") or not rows:
+        return None
+    names = [("t090C", "Temperature [ITS-90, deg C]"), ("c0S/m", "Conductivity [S/m]")]
+    if "pressure s/n" in head:
+        names.append(("prdM", "Pressure, Strain Gauge [db]"))
+    if re.search(r"(?<!not )output salinity", head):
+        names.append(("sal00", "Salinity, Practical [PSU]"))
+    if re.search(r"(?<!not )output sound velocity", head):
+        names.append(("svCM", "Sound Velocity [Chen-Millero, m/s]"))
+    table = parse_table(
+        [m.group(1).replace(",", " ") for _, m in rows],
+        np.array([k for k, _ in rows]),
+        len(names),
+        path=path,
+    )
+    h.channels = [replace(classify_channel(j, *n), column=j) for j, n in enumerate(names)]
+    h.attrs["channels_from"] = "SBE37 SeaTerm upload (channels from the instrument's status lines)"
+    stamps = pd.to_datetime(
+        [f"{m.group(2)} {m.group(3)}" for _, m in rows], format="%d %b %Y %H:%M:%S"
+    )
+    if not h.start_time_utc:  # the instrument's own clock beats the PC's upload time
+        h.start_time = pd.Timestamp(stamps[0])
+        h.start_time_source = "instrument clock (first sample; time zone not stated)"
+    return table, np.asarray(stamps, dtype="datetime64[ns]")
+
+
 def _to_cast(
-    h: _Header,
+    h: Header,
     table: np.ndarray,
     *,
     path: PathLike,
     variables: Mapping[str, str] | None,
     latitude: float | None,
+    time: np.ndarray | None = None,
 ) -> xr.Dataset:
     channels = h.channels
     names_all = [c.short for c in channels]
@@ -385,22 +550,22 @@ def _to_cast(
                 f"{path}: variables={{{canonical!r}: {column!r}}}: no channel {column!r}; "
                 f"channels found: {names_all}"
             )
-        forced[c.index] = canonical
+        forced[c.column] = canonical
     assigned: dict[int, str] = dict(forced)
     taken = set(forced.values())
     for c in channels:
-        if c.index in assigned or c.kind is None:
+        if c.column in assigned or c.kind is None:
             continue
         name = f"{c.kind}_2" if c.secondary else c.kind
         if name not in taken:
-            assigned[c.index] = name
+            assigned[c.column] = name
             taken.add(name)
     history: list[str] = []
     data: dict[str, np.ndarray] = {}
     var_attrs: dict[str, dict[str, Any]] = {}
     for c in channels:
-        values = table[:, c.index]
-        name = assigned.get(c.index)
+        values = table[:, c.column]
+        name = assigned.get(c.column)
         if name is not None and name.split("_")[0] == (c.kind or ""):
             if c.factor != 1.0:
                 values = values * c.factor
@@ -428,11 +593,10 @@ def _to_cast(
             f"{path}: no depth or pressure channel; channels found: {names_all} "
             "(map one with variables={'depth': COLUMN})"
         )
-    time = None
     if "time" in data:
         tcol = data.pop("time")
-        tchan = next(c for c in channels if assigned.get(c.index) == "time")
-        time = _channel_time(tchan.short, tcol, h.start_time)
+        tchan = next(c for c in channels if assigned.get(c.column) == "time")
+        time = _channel_time(tchan.short, tcol, h.clock or h.start_time)
         key = unique_name(sanitize_name(tchan.short), set(data))
         data[key] = tcol
         var_attrs[key] = var_attrs.pop("time")
@@ -447,20 +611,36 @@ def _to_cast(
     lat = latitude if latitude is not None else h.latitude
     if latitude is not None and h.latitude is not None and latitude != h.latitude:
         history.append(f"latitude {latitude} given by the caller (header says {h.latitude})")
+    if h.start_time_source:
+        attrs["start_time_source"] = h.start_time_source
     canon = ("temperature", "depth", "pressure", "conductivity", "salinity")
-    return finish_cast(
+    ds = finish_cast(
         {k: data.pop(k) for k in canon if k in data},
         extra=data,
         var_attrs=var_attrs,
         time=time,
         latitude=lat,
         longitude=h.longitude,
-        start_time=h.start_time,
+        start_time=h.start_time if h.start_time_utc else None,
         instrument=h.attrs.get("instrument", "Sea-Bird CTD"),
         source_file=path,
         attrs=attrs,
         history=[f"read_cnv: {len(table)} scans, {len(channels)} channels", *history],
     )
+    if h.start_time is not None and not h.start_time_utc:
+        ds.attrs["start_time"] = local_time_text(h.start_time)
+    return ds
+
+
+def local_time_text(stamp: pd.Timestamp) -> str:
+    """ISO 8601 text of a clock whose time zone is not known: no ``Z``, no offset.
+
+    Examples
+    --------
+    >>> local_time_text(pd.Timestamp("2021-06-24 06:58:37"))
+    '2021-06-24T06:58:37'
+    """
+    return pd.Timestamp(stamp).strftime("%Y-%m-%dT%H:%M:%S")
 
 
 def _channel_time(short: str, values: np.ndarray, start: pd.Timestamp | None) -> np.ndarray | None:

@@ -14,18 +14,24 @@ from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, parse_table, read_text, sanitize_name
 from ctdkit.io._finish import finish_cast
 from ctdkit.io.columns import columns_to_cast
-from ctdkit.io.seabird import _parse_lat_lon
+from ctdkit.io.positions import parse_lat_lon
 from ctdkit.profile import add_history, validate_profile
 from ctdkit.variables import CAST_DIM, DEPTH_DIM, cf_attrs
 
-__all__ = ["parse_csv", "read_csv", "read_edf", "read_wtr"]
+__all__ = ["parse_castaway", "parse_csv", "read_castaway", "read_csv", "read_edf", "read_wtr"]
 
 _NA = ("", "NA", "NaN", "nan", "NULL", "null", "-", "--")
 _SEPARATORS = (",", "\t", ";", None)
 
 
 def _split(line: str, sep: str | None) -> list[str]:
-    return line.split() if sep is None else [t.strip() for t in line.split(sep)]
+    """Fields of a line; empty fields after a trailing separator (``a;b;``) are dropped."""
+    if sep is None:
+        return line.split()
+    fields = [t.strip() for t in line.split(sep)]
+    while len(fields) > 1 and not fields[-1]:
+        fields.pop()
+    return fields
 
 
 def _is_number(tok: str) -> bool:
@@ -40,6 +46,7 @@ def _find_table(lines: list[str], path: PathLike) -> tuple[str | None, int, int]
     """Separator, header line index and first data line index of a delimited table."""
     for sep in _SEPARATORS:
         header = None
+        fallback = None  # a header whose first data line has another field count
         for i, line in enumerate(lines):
             fields = _split(line, sep)
             if len(fields) < 2:
@@ -53,9 +60,13 @@ def _find_table(lines: list[str], path: PathLike) -> tuple[str | None, int, int]
                 )
                 continue
             if header is not None and 2 * numeric >= len(fields):
-                return sep, header, i
+                if len(fields) == len(_split(lines[header], sep)):
+                    return sep, header, i
+                fallback = fallback or (sep, header, i)  # e.g. a short table above the data
             if numeric:
                 header = None
+        if fallback:
+            return fallback
         if (
             header is not None
             and sep is not None
@@ -75,8 +86,13 @@ def _table(text: str, path: PathLike) -> tuple[dict[str, np.ndarray], dict[str, 
     names = _split(lines[h], sep)
     ncols = len(names)
     units = [""] * ncols
-    if first > h + 1 and len(_split(lines[h + 1], sep)) == ncols:
-        units = _split(lines[h + 1], sep)
+    row = _split(lines[h + 1], sep) if first > h + 1 else []
+    if (
+        row
+        and len(row) <= ncols
+        and (len(row) == ncols or bool(sep and lines[h + 1].rstrip().endswith(sep)))
+    ):
+        units = row + [""] * (ncols - len(row))
     meta = _key_values(lines[:h])
     rows: list[list[str]] = []
     numbers: list[int] = []
@@ -87,6 +103,8 @@ def _table(text: str, path: PathLike) -> tuple[dict[str, np.ndarray], dict[str, 
         if re.match(r"\s*END", line, flags=re.IGNORECASE):
             break
         fields = _split(line, sep)
+        if len(fields) < ncols and sep is not None and line.rstrip("\r\n").endswith(sep):
+            fields += [""] * (ncols - len(fields))  # empty last values before a trailing sep
         if len(fields) != ncols:
             raise FileFormatError(
                 f"{path}: line {k + 1}: found {len(fields)} fields, expected {ncols} "
@@ -122,18 +140,21 @@ def _key_values(lines: list[str]) -> dict[str, Any]:
         key, sep, value = line.partition("=")
         if not sep:
             key, sep, value = line.partition(":")
+        spaced = re.match(r"[*#%]*\s*((?:lat|lon)\w*)\s+([-+\d][^=:]*)$", line, re.IGNORECASE)
+        if not sep and spaced:  # '*Lat -63.420' (Oceanscience UCTD)
+            key, sep, value = spaced.group(1), " ", spaced.group(2)
         if not sep:
             if line.strip() and "title" not in meta:
                 meta["title"] = line.strip()
             continue
-        k = sanitize_name(key.strip()).lower()
+        k = sanitize_name(key.strip().lstrip("*#% ")).lower()
         v = value.strip()
         if k.startswith("lat"):
-            lat = _parse_lat_lon(v, "N", "S")
+            lat = parse_lat_lon(v, "N", "S")
             if lat is not None:
                 meta["latitude"] = -lat if "(s)" in key.lower() else lat
         elif k.startswith("lon"):
-            lon = _parse_lat_lon(v, "E", "W")
+            lon = parse_lat_lon(v, "E", "W")
             if lon is not None:
                 meta["longitude"] = -lon if "(w)" in key.lower() else lon
         else:
@@ -146,6 +167,7 @@ def read_csv(
     *,
     variables: Mapping[str, str] | None = None,
     latitude: float | None = None,
+    time_units: str | None = None,
 ) -> xr.Dataset:
     r"""Read a delimited text cast or trajectory (CSV, TSV, ``.ctd``) as one raw cast.
 
@@ -165,6 +187,10 @@ def read_csv(
         Canonical name -> column name, e.g. ``{"temperature": "T_probe"}``.
     latitude : float, optional
         Latitude [°N] for pressure -> depth (overrides the file's).
+    time_units : str, optional
+        Unit of a numeric time column (see :func:`ctdkit.io.columns.numeric_time`):
+        ``'unix'``, ``'unix_ms'``, ``'datenum'``, ``'timeJ'``, ``'timeS'`` or
+        ``'<unit> since <date>'``; default told from the values when it can be.
 
     Returns
     -------
@@ -187,7 +213,7 @@ def read_csv(
     ([-1.2, -1.3], 19.795)
     """
     text, _ = read_text(path)
-    return parse_csv(text, path=path, variables=variables, latitude=latitude)
+    return parse_csv(text, path=path, variables=variables, latitude=latitude, time_units=time_units)
 
 
 def parse_csv(
@@ -196,9 +222,11 @@ def parse_csv(
     path: PathLike = "<csv>",
     variables: Mapping[str, str] | None = None,
     latitude: float | None = None,
+    time_units: str | None = None,
 ) -> xr.Dataset:
     """Parse the text of a delimited cast file (see :func:`read_csv`)."""
     cols, meta, units = _table(text, path)
+    masked = woce_flags(cols)
     lat = latitude if latitude is not None else meta.pop("latitude", None)
     lon = meta.pop("longitude", None)
     var_attrs = {
@@ -212,10 +240,35 @@ def parse_csv(
         attrs=meta,
         var_attrs=var_attrs,
         reader="read_csv",
+        time_units=time_units,
     )
     if lon is not None and "longitude" not in ds.attrs:
         ds.attrs["longitude"] = float(lon)
+    if masked:
+        ds = add_history(ds, f"WOCE flag 9 (not sampled) -> NaN: {masked}")
     return ds
+
+
+def woce_flags(cols: dict[str, np.ndarray]) -> dict[str, int]:
+    """Set values whose WOCE ``<NAME>_FLAG_W`` is 9 (not sampled, e.g. -999) to NaN, in place.
+
+    Returns the number of values masked per column.
+
+    Examples
+    --------
+    >>> cols = {"CTDOXY": np.array([-999.0, 259.7]), "CTDOXY_FLAG_W": np.array([9.0, 2.0])}
+    >>> woce_flags(cols), cols["CTDOXY"].tolist()
+    ({'CTDOXY': 1}, [nan, 259.7])
+    """
+    masked = {}
+    for name in list(cols):
+        base = name[: -len("_FLAG_W")] if name.upper().endswith("_FLAG_W") else None
+        if base in cols and cols[base].dtype.kind == "f" and cols[name].dtype.kind == "f":
+            bad = cols[name] == 9
+            if bad.any():
+                cols[base] = np.where(bad, np.nan, cols[base])
+                masked[base] = int(bad.sum())
+    return masked
 
 
 def read_wtr(path: PathLike) -> xr.Dataset:
@@ -346,8 +399,8 @@ def read_edf(path: PathLike) -> xr.Dataset:
     if "time" in cols and not pd.isna(launch):
         time = launch.to_datetime64() + (cols["time"] * 1e9).astype("timedelta64[ns]")
     extra = {("elapsed_time" if k == "time" else k): v for k, v in cols.items()}
-    lat = _parse_lat_lon(meta.pop("latitude", ""), "N", "S")
-    lon = _parse_lat_lon(meta.pop("longitude", ""), "E", "W")
+    lat = parse_lat_lon(meta.pop("latitude", ""), "N", "S")
+    lon = parse_lat_lon(meta.pop("longitude", ""), "E", "W")
     ds = finish_cast(
         core,
         extra=extra,
@@ -364,3 +417,92 @@ def read_edf(path: PathLike) -> xr.Dataset:
 
     flagged = stuck_value(ds)
     return flagged if flagged["qc_flag"].values.any() else ds
+
+
+def read_castaway(
+    path: PathLike,
+    *,
+    variables: Mapping[str, str] | None = None,
+    latitude: float | None = None,
+) -> xr.Dataset:
+    r"""Read a SonTek CastAway-CTD CSV export (``% key,value`` header) as one raw cast.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file (plain or compressed).
+    variables : mapping, optional
+        Canonical name -> column name, overriding the automatic mapping.
+    latitude : float, optional
+        Latitude [°N] for pressure -> depth (overrides the file's).
+
+    Returns
+    -------
+    xarray.Dataset
+        One raw cast: ``pressure`` [dbar], ``depth`` [m], ``temperature``
+        [°C], ``conductivity`` [S/m] (the file's µS/cm × 1e-4), ``salinity``;
+        ``start_time`` from ``% Cast time (UTC)``, position from
+        ``% Start latitude`` and ``% Start longitude`` (absent when the cast had no
+        GPS fix).
+
+    Raises
+    ------
+    FileFormatError
+        No ``%`` header lines, no table, or the errors of :func:`read_csv`.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "cast.csv"
+    >>> _ = p.write_text(
+    ...     "% Device,10G100412\n% Cast time (UTC),2011-11-06 20:38:24\n"
+    ...     "% Start latitude,43.08\n% Start longitude,-70.93\n%\n"
+    ...     "Pressure (Decibar),Temperature (Celsius),"
+    ...     "Conductivity (MicroSiemens per Centimeter)\n0.5,12.0,30000\n1.0,11.5,30100\n"
+    ... )
+    >>> ds = read_castaway(p)
+    >>> ds.attrs["start_time"], ds["conductivity"].values.tolist()
+    ('2011-11-06T20:38:24Z', [3.0, 3.01])
+    """
+    text, _ = read_text(path)
+    return parse_castaway(text, path=path, variables=variables, latitude=latitude)
+
+
+def parse_castaway(
+    text: str,
+    *,
+    path: PathLike = "<castaway>",
+    variables: Mapping[str, str] | None = None,
+    latitude: float | None = None,
+) -> xr.Dataset:
+    """Parse the text of a CastAway CSV export (see :func:`read_castaway`)."""
+    lines = text.splitlines()
+    meta: dict[str, str] = {}
+    first = next((i for i, line in enumerate(lines) if not line.startswith("%")), len(lines))
+    for line in lines[:first]:
+        key, _, value = line[1:].partition(",")
+        if key.strip() and value.strip():  # '% End latitude,' (no fix): absent, never ''
+            meta[sanitize_name(key.strip()).lower()] = value.strip()
+    if not meta:
+        raise FileFormatError(
+            f"{path}: line 1: expected a CastAway '% key,value' header; found {lines[:1]!r}"
+        )
+    lat = parse_lat_lon(meta.get("start_latitude", ""), "N", "S")
+    lon = parse_lat_lon(meta.get("start_longitude", ""), "E", "W")
+    stamp = meta.pop("cast_time_utc", "")
+    cols, _, _ = _table("\n".join(lines[first:]), path)
+    ds = columns_to_cast(
+        cols,
+        path=path,
+        variables=variables,
+        latitude=latitude if latitude is not None else lat,
+        attrs={"castaway_" + k: v for k, v in meta.items()},
+        instrument=f"SonTek CastAway-CTD {meta.get('device', '')}".strip(),
+        reader="read_castaway",
+    )
+    if lon is not None:
+        ds.attrs["longitude"] = lon
+    if stamp:
+        ds.attrs["start_time"] = pd.Timestamp(stamp).strftime("%Y-%m-%dT%H:%M:%SZ")
+        ds.attrs["start_time_source"] = "% Cast time (UTC)"
+    return ds
