@@ -109,6 +109,7 @@ def find_legs(depth: ArrayLike, *, min_span: float = 2.0, median_window: int = 5
             for i, sgn in zip(turns, dirs, strict=True)
         ]
         end = _raw_extreme(raw, turns[-1], end + half + 1, -d)  # the last leg's own extreme
+        _drop_empty_legs(turns, dirs)
     while len(turns) > 1 and end <= turns[-1]:  # the last leg lost its samples: drop it
         end = turns.pop()
         dirs.pop()
@@ -118,6 +119,25 @@ def find_legs(depth: ArrayLike, *, min_span: float = 2.0, median_window: int = 5
         lab[bounds[k] + (1 if k else 0) : bounds[k + 1] + 1] = k
     labels[valid] = lab
     return LegLabels(labels, np.asarray(dirs, dtype=np.int64))
+
+
+def _drop_empty_legs(turns: list[int], dirs: list[int]) -> None:
+    """Drop the legs that moving the turns to the raw extremes left without samples, in place.
+
+    Leg 0 holds samples ``turns[0] … turns[1]``, leg k > 0 ``turns[k] + 1 … turns[k+1]``;
+    a reversal shorter than the median window can put a turn at or before the one of the
+    leg before.  An empty first leg is dropped; an empty leg k > 0 is dropped together
+    with the turn after it, so legs k − 1 and k + 1 (same direction) become one.
+    """
+    k = 0
+    while k < len(turns) - 1:
+        if turns[k + 1] > turns[k] or (k == 0 and turns[1] == turns[0]):
+            k += 1
+        elif k == 0:
+            del turns[0], dirs[0]
+        else:
+            del turns[k : k + 2], dirs[k : k + 2]
+            k -= 1
 
 
 def _raw_extreme(raw: np.ndarray, lo: int, hi: int, sign: int) -> int:

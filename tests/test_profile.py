@@ -232,3 +232,17 @@ def test_stack_casts_pads_and_keeps_metadata():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         ctdkit.validate_profile(s)
+
+
+def test_a_reversal_inside_the_median_window_leaves_no_empty_leg():
+    # found by hypothesis (test_invariants): a 2 m dip shorter than the median window moved
+    # the up-leg's two turns onto each other, leaving leg 1 without samples and select_leg(1)
+    # raising; the empty leg is dropped and its two down-neighbours join
+    from ctdkit.legs import find_legs
+
+    z = np.abs(np.cumsum(np.r_[np.full(170, 0.5), -2.0, 0.5, 2.0, 0.5, -2.0]))
+    r = find_legs(z, min_span=1.0)
+    counts = np.bincount(r.leg[r.used], minlength=r.n_legs)
+    assert r.direction.tolist() == [1] and counts.tolist() == [174]
+    ds = ctdkit.split_legs(ctdkit.make_profile(depth=z, temperature=20.0 - 0.01 * z))
+    assert ctdkit.select_leg(ds, 0).sizes["sample"] == 174

@@ -50,13 +50,14 @@ def _store_flags(
 ) -> xr.Dataset:
     name = flag_name(variable)
     bits = np.uint8(sum(_qc.FLAG_BITS[r] for r in result.tests))
-    old = ds[name].values.astype(np.uint8) if name in ds.variables else 0
-    new = (old & ~bits) | result.flags  # re-running a test replaces its own bits only
+    new = np.asarray(result.flags, dtype=np.uint8)
+    if name in ds.variables:  # re-running a test replaces its own bits only
+        new = (ds[name].values.astype(np.uint8) & ~bits) | new
     out = ds.copy()
     attrs = _qc.flag_attrs()
     attrs["comment"] = f"{attrs['comment']} Flags of '{variable}'."
-    out[name] = (dims, new.astype(np.uint8), attrs)
-    out[variable] = ds[variable].copy()
+    out[name] = (dims, new, attrs)
+    out[variable] = ds[variable].copy(deep=False)  # new attrs, same values (never written)
     out[variable].attrs = {**ds[variable].attrs, "ancillary_variables": name}
     counts = ", ".join(f"{k}={v}" for k, v in result.counts.items())
     return add_history(
