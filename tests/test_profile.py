@@ -6,6 +6,7 @@ import pytest
 import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 
 import ctdkit
 from ctdkit.binning import bin_average_array, bin_edges, bin_index
@@ -246,3 +247,18 @@ def test_a_reversal_inside_the_median_window_leaves_no_empty_leg():
     assert r.direction.tolist() == [1] and counts.tolist() == [174]
     ds = ctdkit.split_legs(ctdkit.make_profile(depth=z, temperature=20.0 - 0.01 * z))
     assert ctdkit.select_leg(ds, 0).sizes["sample"] == 174
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    x=arrays(np.float64, st.integers(1, 200), elements=st.floats(-50, 50, width=32)),
+    window=st.sampled_from([1, 3, 4, 5, 7, 9]),
+)
+def test_running_median_is_scipy_median_filter(x, window):
+    # the compiled odd-window loop gives scipy's numbers exactly (a median is one of the values)
+    from scipy import ndimage
+
+    from ctdkit.legs import running_median
+
+    expected = ndimage.median_filter(x, size=window, mode="mirror")
+    np.testing.assert_array_equal(running_median(x, window), expected)
