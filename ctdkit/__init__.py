@@ -10,6 +10,7 @@ xarray is imported (now, if it already is).
 from __future__ import annotations
 
 import importlib
+import importlib.abc
 import sys
 from typing import Any
 
@@ -180,7 +181,7 @@ def __dir__() -> list[str]:
     return sorted({*globals(), *__all__})
 
 
-class _AccessorOnXarrayImport:
+class _AccessorOnXarrayImport(importlib.abc.MetaPathFinder):
     """Meta-path finder that registers ``ds.ctd`` right after xarray is imported.
 
     It finds nothing itself: on the import of ``xarray`` it takes itself off
@@ -201,7 +202,7 @@ class _AccessorOnXarrayImport:
         return spec
 
 
-class _ThenRegisterAccessor:
+class _ThenRegisterAccessor(importlib.abc.Loader):
     """Loader wrapper: run xarray's own loader, then import :mod:`ctdkit.accessor`."""
 
     def __init__(self, loader: Any) -> None:

@@ -25,6 +25,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -134,7 +135,7 @@ def generate(name: str) -> xr.Dataset:
         },
         coords=coords,
     )
-    attrs = {
+    attrs: dict[str, Any] = {
         "title": f"ctdkit built-in profile '{name}'",
         "Conventions": "CF-1.8",
         "source": "ctdkit analytic profile (datasets/make_builtin.py)",

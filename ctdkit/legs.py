@@ -116,11 +116,11 @@ def find_legs(depth: ArrayLike, *, min_span: float = 2.0, median_window: int = 5
     lab = np.full(z.size, -1, dtype=np.int64)
     for k in range(len(turns)):  # a leg owns the extreme where it ends
         lab[bounds[k] + (1 if k else 0) : bounds[k + 1] + 1] = k
+    labels: np.ndarray = lab
     if valid is not None:
         labels = np.full(z_all.shape, -1, dtype=np.int64)
         labels[valid] = lab
-        lab = labels
-    return LegLabels(lab, np.asarray(dirs, dtype=np.int64))
+    return LegLabels(labels, np.asarray(dirs, dtype=np.int64))
 
 
 def running_median(values: ArrayLike, window: int) -> np.ndarray:
@@ -148,13 +148,13 @@ def running_median(values: ArrayLike, window: int) -> np.ndarray:
     array([1., 1., 3., 4., 4., 5.])
     """
     x = np.ascontiguousarray(as_float_array(values, "values", ndim=1))
-    compiled = _running_median_numba is not None and window % 2 == 1 and x.size >= window
-    if not (compiled and np.isfinite(x.min()) and np.isfinite(x.max())):  # NaN, inf: scipy
+    kernel = _running_median_numba if window % 2 == 1 and x.size >= window else None
+    if kernel is None or not (np.isfinite(x.min()) and np.isfinite(x.max())):  # NaN, inf: scipy
         from scipy import ndimage  # here, not at import: scipy.ndimage costs ~0.2 s
 
         return ndimage.median_filter(x, size=window, mode="mirror")
     out = np.empty_like(x)
-    _running_median_numba(x, window, out)
+    kernel(x, window, out)
     return out
 
 

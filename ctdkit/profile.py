@@ -598,9 +598,9 @@ def bin_average(
         DEPTH_DIM: ((DEPTH_DIM,), centers, {**cf_attrs("depth"), "bounds": "depth_bounds"}),
         "depth_bounds": ((DEPTH_DIM, "nv"), np.stack([edges[:-1], edges[1:]], axis=1)),
     }
-    for name, c in ds.coords.items():
+    for cname, c in ds.coords.items():
         if SAMPLE_DIM not in c.dims:
-            coords[str(name)] = c
+            coords[str(cname)] = c
     out = xr.Dataset(out_vars, coords=coords, attrs=dict(ds.attrs))
     out.attrs["bin_spacing_m"] = spacing
     return add_history(out, f"bin_average(spacing={spacing} m): {centers.size} bins")

@@ -406,7 +406,7 @@ def vehicle_track(
         bottom = start_depth - k * step
     else:
         bottom = start_depth + length + k * step
-    return k * log_period, bottom[:, None] - off
+    return np.asarray(k * log_period, np.float64), bottom[:, None] - off
 
 
 def simulate_vehicle(

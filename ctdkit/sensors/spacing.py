@@ -222,7 +222,7 @@ def _grid(profile: Any, noise: Noise, dz: float, start_depth: float, end_depth: 
             f"the profile covers {rng_[0]:g}…{rng_[1]:g} m but the simulation needs "
             f"{lo:g}…{hi:g} m: pass start_depth/end_depth inside the profile"
         )
-    z = lo + dz * np.arange(int(np.floor((hi - lo) / dz + 1e-9)) + 1)
+    z = np.asarray(lo + dz * np.arange(int(np.floor((hi - lo) / dz + 1e-9)) + 1), np.float64)
     t = tfun(z)
     if z.size < 3 or not np.all(np.isfinite(t)):
         raise ValueError(
