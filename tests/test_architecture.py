@@ -343,3 +343,21 @@ def test_lazy_names_resolve():
     assert set(ctdkit.__all__) <= set(dir(ctdkit))
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         ctdkit.nope  # noqa: B018
+
+
+def test_api_page_shows_the_table_grouped():
+    # docs/api/00_public_api.rst lists ctdkit.__all__ by concept, in the order of ctdkit._API
+    import re
+
+    import ctdkit
+
+    text = (PKG.parent / "docs" / "api" / "00_public_api.rst").read_text(encoding="utf-8")
+    sections = re.split(r"\n([^\n]+)\n-+\n", text)[1:]
+    shown = {
+        title: re.findall(r"^   (\w+)$|^\* :mod:`ctdkit\.(\w+)`$", body, flags=re.M)
+        for title, body in zip(sections[::2], sections[1::2], strict=True)
+    }
+    shown = {t: [a or b for a, b in names] for t, names in shown.items()}
+    expected = {c: [n for names in mods.values() for n in names] for c, mods in ctdkit._API.items()}
+    assert list(shown) == list(expected)
+    assert shown == expected

@@ -21,8 +21,11 @@ def test_gradient_true_is_minus_dTdz(name):
     z = ds["depth"].values
     numeric = -np.gradient(t, z, axis=-1)
     inner = slice(2, -2)
+    # central differences err by h²/6·T''': up to 1.2e-3 °C/m on the sharp tanh, 7e-4 on the
+    # asymmetric parabola's kink, 2.5e-4 on the logistic, < 4e-6 elsewhere
+    atol = {"tanh": 1.5e-3, "asymmetric": 1e-3, "logistic": 3e-4}.get(name, 5e-6)
     np.testing.assert_allclose(
-        numeric[..., inner], ds["gradient_true"].values[..., inner], atol=2e-3
+        numeric[..., inner], ds["gradient_true"].values[..., inner], atol=atol
     )
 
 

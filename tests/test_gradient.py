@@ -85,9 +85,14 @@ def test_thesis_parabola_peak_by_every_method():
     # eq. 6.2–6.3: peak −dT/dz = 0.225 °C/m at 15 m
     ds = ctdkit.datasets.load("thesis-parabola")
     z, t = ds["depth"].values, ds["temperature"].values
+    # tolerances at what each method achieves: the first difference is exact up to the
+    # parabola's curvature over one 0.05 m step; a 10-point window and 1.6 m bins smooth
+    # the peak by their width squared (0.0008 °C/m), and a bin pair sits up to a bin from
+    # the peak
+    tol = {"diff": (1e-6, 0.03), "moving-average": (3e-5, 1e-9), "bin": (1e-3, 0.63)}
     for name, r in _methods(z, t).items():
-        assert r.max_gradient == pytest.approx(0.225, abs=1e-3), name
-        assert r.z_max_gradient == pytest.approx(15.0, abs=0.9), name
+        assert r.max_gradient == pytest.approx(0.225, abs=tol[name][0]), name
+        assert r.z_max_gradient == pytest.approx(15.0, abs=tol[name][1]), name
 
 
 def test_many_casts_and_all_nan_cast():
@@ -122,7 +127,7 @@ def test_vertical_gradient_dataset_and_accessor():
     np.testing.assert_array_equal(g["dtdz"].values, -g["gradient"].values)
     assert g.attrs["gradient_method"] == "moving-average" and g.attrs["gradient_window"] == 20
     assert "moving average over 20 points" in g.attrs["history"]
-    assert float(g["max_gradient"]) == pytest.approx(0.225, abs=1e-3)
+    assert float(g["max_gradient"]) == pytest.approx(0.225, abs=1e-4)  # 20-point smoothing
 
 
 def test_vertical_gradient_stack_of_casts():
@@ -130,7 +135,8 @@ def test_vertical_gradient_stack_of_casts():
     g = ctdkit.vertical_gradient(ds, "bin", spacing=1.0)
     assert g["max_gradient"].dims == ("cast",)
     assert "elapsed_time" in g.coords
-    np.testing.assert_allclose(g["z_max_gradient"], ds["z_max_gradient_true"], atol=1.0)
+    # 1 m bins: the maximum sits within half a bin of the true peak (0.496 m achieved)
+    np.testing.assert_allclose(g["z_max_gradient"], ds["z_max_gradient_true"], atol=0.5)
 
 
 def test_vertical_gradient_uses_flags_and_picks_the_down_leg():

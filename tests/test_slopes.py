@@ -121,7 +121,8 @@ def test_profile_forms_agree():
     off = sensor_offsets(2)
     exact = array_slopes(p, z, off).gradient
     for form in (ds, p.temperature, (ds["depth"].values, ds["temperature"].values)):
-        np.testing.assert_allclose(array_slopes(form, z, off).gradient, exact, atol=2e-4)
+        # the sampled forms hit the analytic values: the sensors sit on sample depths
+        np.testing.assert_allclose(array_slopes(form, z, off).gradient, exact, atol=1e-12)
     f = profile_function(ds)
     assert f.depth_range == (0.0, 30.0)
     assert np.isnan(f(np.array([31.0]))[0])

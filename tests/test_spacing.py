@@ -119,7 +119,7 @@ def test_true_logging_step_within_one_grid_step(name):
 def test_spacing_error_components():
     p = SigmoidProfile.from_span("tanh", 3.5)
     r = spacing_error(p, [0.25, 1.0, 4.0], 50, rng=0)
-    assert r.max_ideal == pytest.approx(float(p.max_gradient()), rel=1e-4)
+    assert r.max_ideal == pytest.approx(float(p.max_gradient()), rel=1e-5)  # 5.9e-6: grid
     # small spacings overshoot (noise / d, eq. 5.3), large ones smooth the peak away
     assert r.max_noisy[0] > r.max_ideal > r.max_noisy[-1]
     assert r.span == pytest.approx(3.5) and r.profile == "tanh"
