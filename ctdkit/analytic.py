@@ -35,6 +35,7 @@ __all__ = [
     "ParabolaProfile",
     "SigmoidProfile",
     "TimeVaryingParabolaProfile",
+    "parabola_cap_integral",
     "sigmoid",
 ]
 
@@ -155,10 +156,23 @@ class GaussianProfile(AnalyticProfile):
         return np.asarray(self.z0)
 
 
-def _cap(u: FloatArray) -> FloatArray:
-    """Integral of 1 − u² from 0 to u, with u clipped to [−1, 1]."""
+def parabola_cap_integral(u: ArrayLike) -> FloatArray:
+    """Integral of the parabolic cap ``1 − s²`` from 0 to ``u``, with ``u`` clipped to [−1, 1].
+
+    The temperature drop across part of a parabolic gradient layer of half-width
+    h is ``g·h·parabola_cap_integral(u)`` with ``u`` the scaled depth ``(z − z0)/h``.
+
+    Examples
+    --------
+    >>> float(parabola_cap_integral(1.0)), float(parabola_cap_integral(3.0))
+    (0.6666666666666667, 0.6666666666666667)
+    """
     u = np.clip(u, -1.0, 1.0)
     return u - u**3 / 3.0
+
+
+#: Former private name of :func:`parabola_cap_integral` (``ctdkit.thermocline`` still uses it).
+_cap = parabola_cap_integral
 
 
 @dataclass(frozen=True)
@@ -197,8 +211,10 @@ class AsymmetricParabolaProfile(AnalyticProfile):
         z = as_float_array(z, "z")
         ua = (np.minimum(z, self.z0) - self.z0) / self.h_above
         ub = (np.maximum(z, self.z0) - self.z0) / self.h_below
-        g_int = self.h_above * (_cap(ua) - _cap(np.asarray(-self.z0 / self.h_above)))
-        g_int = g_int + self.h_below * _cap(ub)
+        g_int = self.h_above * (
+            parabola_cap_integral(ua) - parabola_cap_integral(np.asarray(-self.z0 / self.h_above))
+        )
+        g_int = g_int + self.h_below * parabola_cap_integral(ub)
         return self.t0 - self.g * g_int
 
     def z_max_gradient(self, t: ArrayLike = 0.0) -> FloatArray:  # noqa: D102

@@ -90,7 +90,7 @@ PRIVATE_ALLOWED = {
     # owned by helper "fit": fit <- thermocline private helpers
     ("ctdkit.fit", "ctdkit.thermocline._need"),
     ("ctdkit.fit", "ctdkit.thermocline._succeeded"),
-    # owned by helper "fit": thermocline <- analytic._cap
+    # owned by helper "fit": thermocline <- analytic._cap (public now: parabola_cap_integral)
     ("ctdkit.thermocline", "ctdkit.analytic._cap"),
     # owned by helper "io": io.text <- seabird._parse_lat_lon
     ("ctdkit.io.text", "ctdkit.io.seabird._parse_lat_lon"),
