@@ -231,9 +231,13 @@ def validate_profile(ds: xr.Dataset, *, strict: bool = False) -> xr.Dataset:
     # test (median, masks) runs only when they show a problem: same outcome, 10x faster.
     lo, hi = TEMPERATURE_RANGE
     if tv.size and not lo <= np.fmin.reduce(tv, axis=None) <= np.fmax.reduce(tv, axis=None) <= hi:
-        finite = tv[np.isfinite(tv)]  # some value outside the range (or none finite)
-        median = float(np.median(finite)) if finite.size else float("nan")
-        if finite.size and not lo <= median <= hi:
+        # some value outside the range: the median is inside unless one of the two middle
+        # values of the sorted finite values is outside (counted; infinities count as outside)
+        n = int(np.count_nonzero(np.isfinite(tv)))
+        below, above = np.count_nonzero(tv < lo), np.count_nonzero(tv > hi)
+        median_in = n == 0 or (below <= (n - 1) // 2 and above <= n - 1 - n // 2)
+        median = lo if median_in else float(np.median(tv[np.isfinite(tv)]))
+        if not lo <= median <= hi:
             problems.append(
                 f"temperature median {median:.2f} is outside {lo}…{hi} °C: kelvin or °F? "
                 "ctdkit expects °C"

@@ -262,3 +262,22 @@ def test_running_median_is_scipy_median_filter(x, window):
 
     expected = ndimage.median_filter(x, size=window, mode="mirror")
     np.testing.assert_array_equal(running_median(x, window), expected)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    t=arrays(
+        np.float64,
+        st.integers(1, 12),
+        elements=st.sampled_from([-5.0, -3.0, 0.0, 20.0, 40.0, 41.0, 300.0, np.nan, np.inf]),
+    )
+)
+def test_temperature_median_warning_exactly_when_the_median_is_out_of_range(t):
+    # validate_profile counts instead of taking the median when it can: same verdict
+    finite = t[np.isfinite(t)]
+    expected = finite.size > 0 and not -3.0 <= np.median(finite) <= 40.0
+    ds = ctdkit.make_profile(depth=np.arange(t.size, dtype=float), temperature=t, validate=False)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ctdkit.validate_profile(ds)
+    assert any("temperature median" in str(w.message) for w in caught) == expected
