@@ -6,6 +6,7 @@ import pytest
 import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 
 import ctdkit
 from ctdkit.binning import bin_average_array, bin_edges, bin_index
@@ -232,3 +233,51 @@ def test_stack_casts_pads_and_keeps_metadata():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         ctdkit.validate_profile(s)
+
+
+def test_a_reversal_inside_the_median_window_leaves_no_empty_leg():
+    # found by hypothesis (test_invariants): a 2 m dip shorter than the median window moved
+    # the up-leg's two turns onto each other, leaving leg 1 without samples and select_leg(1)
+    # raising; the empty leg is dropped and its two down-neighbours join
+    from ctdkit.legs import find_legs
+
+    z = np.abs(np.cumsum(np.r_[np.full(170, 0.5), -2.0, 0.5, 2.0, 0.5, -2.0]))
+    r = find_legs(z, min_span=1.0)
+    counts = np.bincount(r.leg[r.used], minlength=r.n_legs)
+    assert r.direction.tolist() == [1] and counts.tolist() == [174]
+    ds = ctdkit.split_legs(ctdkit.make_profile(depth=z, temperature=20.0 - 0.01 * z))
+    assert ctdkit.select_leg(ds, 0).sizes["sample"] == 174
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    x=arrays(np.float64, st.integers(1, 200), elements=st.floats(-50, 50, width=32)),
+    window=st.sampled_from([1, 3, 4, 5, 7, 9]),
+)
+def test_running_median_is_scipy_median_filter(x, window):
+    # the compiled odd-window loop gives scipy's numbers exactly (a median is one of the values)
+    from scipy import ndimage
+
+    from ctdkit.legs import running_median
+
+    expected = ndimage.median_filter(x, size=window, mode="mirror")
+    np.testing.assert_array_equal(running_median(x, window), expected)
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    t=arrays(
+        np.float64,
+        st.integers(1, 12),
+        elements=st.sampled_from([-5.0, -3.0, 0.0, 20.0, 40.0, 41.0, 300.0, np.nan, np.inf]),
+    )
+)
+def test_temperature_median_warning_exactly_when_the_median_is_out_of_range(t):
+    # validate_profile counts instead of taking the median when it can: same verdict
+    finite = t[np.isfinite(t)]
+    expected = finite.size > 0 and not -3.0 <= np.median(finite) <= 40.0
+    ds = ctdkit.make_profile(depth=np.arange(t.size, dtype=float), temperature=t, validate=False)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ctdkit.validate_profile(ds)
+    assert any("temperature median" in str(w.message) for w in caught) == expected

@@ -131,7 +131,7 @@ _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 
 def add_common(p: argparse.ArgumentParser) -> None:
     """Add ``--json`` and ``--debug``; let option values be negative numbers like ``-1e3``."""
-    p._negative_number_matcher = _NEGATIVE_NUMBER  # type: ignore[attr-defined]
+    p._negative_number_matcher = _NEGATIVE_NUMBER
     p.add_argument("--json", action="store_true", help="print machine-readable JSON on stdout")
     p.add_argument("--debug", action="store_true", help="show the full traceback on errors")
 

@@ -16,7 +16,8 @@ import numpy as np
 from ctdkit._numba import njit
 from ctdkit._typing import ArrayLike, FloatArray
 from ctdkit._validation import as_float_array, check_choice
-from ctdkit.analytic import ParabolaProfile, SigmoidProfile, cap, sigmoid
+from ctdkit.analytic import ParabolaProfile, SigmoidProfile, sigmoid
+from ctdkit.analytic import parabola_cap_integral as cap
 
 if TYPE_CHECKING:
     from ctdkit.thermocline.guess import Guess
