@@ -5,6 +5,8 @@ last); :mod:`ctdkit.qc.dataset` the xarray layer that stores their bitmask in a
 ``qc_flag`` variable.  Both are re-exported here.
 """
 
+from ctdkit.qc.argo import ARGO_TESTS, argo_qc
+from ctdkit.qc.chain import CHAIN_TESTS, chain_qc, is_chain
 from ctdkit.qc.dataset import (
     apply_flags,
     clean,
@@ -27,8 +29,30 @@ from ctdkit.qc.kernels import (
     stuck_value_array,
     wild_edit_array,
 )
+from ctdkit.qc.prepare import (
+    PREPARE_BITS,
+    PREPARE_FLAG,
+    is_raw_cast,
+    prepare,
+    prepare_summary,
+)
+from ctdkit.qc.qartod import INSTRUMENT_LIMITS, QARTOD_TESTS, flag_report, qartod
 
 __all__ = [
+    "ARGO_TESTS",
+    "CHAIN_TESTS",
+    "INSTRUMENT_LIMITS",
+    "PREPARE_BITS",
+    "PREPARE_FLAG",
+    "QARTOD_TESTS",
+    "argo_qc",
+    "chain_qc",
+    "flag_report",
+    "is_chain",
+    "is_raw_cast",
+    "prepare",
+    "prepare_summary",
+    "qartod",
     "FLAG_BITS",
     "Engine",
     "QCResult",

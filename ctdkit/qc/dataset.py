@@ -277,9 +277,14 @@ def qc_summary(ds: xr.Dataset, variable: str = "temperature") -> dict[str, Any]:
 def apply_flags(ds: xr.Dataset, variable: str = "temperature") -> xr.Dataset:
     """``ds`` with ``variable`` NaN where a QC flag says the sample is bad.
 
-    Two kinds of flags are honoured: ctdkit's own (:func:`clean` with the flag
-    variable of :func:`despike`, :func:`wild_edit`, :func:`median_mad`) and
-    Argo's (``<variable>_qc`` and ``pressure_qc`` kept by
+    Four kinds of flags are honoured: ctdkit's own bitmask (:func:`clean` with
+    the flag variable of :func:`despike`, :func:`wild_edit`, :func:`median_mad`,
+    :func:`stuck_value`); the ``prepare_flag`` of :func:`ctdkit.prepare` (every
+    bit: in air, glitches, soak, loops, the up leg — there the depth is masked
+    too, so a glitch cannot stretch a bin grid); the QARTOD-scale aggregates
+    ``<variable>_qartod_flag``, ``<variable>_argo_flag`` and
+    ``<variable>_chain_flag`` (3 suspect and 4 fail are left out); and Argo's
+    own (``<variable>_qc`` and ``pressure_qc`` kept by
     ``read_netcdf(qc='keep')``: only flags in
     :data:`ctdkit.io.netcdf.ARGO_GOOD_FLAGS` are used).  Without flags ``ds``
     is returned as is.  Used by :func:`vertical_gradient` and
@@ -294,6 +299,8 @@ def apply_flags(ds: xr.Dataset, variable: str = "temperature") -> xr.Dataset:
     array([20., nan])
     """
     from ctdkit.io.netcdf import ARGO_GOOD_FLAGS
+    from ctdkit.qc.prepare import PREPARE_FLAG
+    from ctdkit.qc.qartod import FLAG_SCHEMES, scheme_flag_name
 
     if flag_name(variable) in ds.variables:
         ds = clean(ds, variable)
@@ -302,6 +309,15 @@ def apply_flags(ds: xr.Dataset, variable: str = "temperature") -> xr.Dataset:
         if name in ds.variables and "Argo" in str(ds[name].attrs.get("conventions", "")):
             ok = ds[name].isin(ARGO_GOOD_FLAGS)
             good = ok if good is None else good & ok
+    for scheme in FLAG_SCHEMES:
+        name = scheme_flag_name(variable, scheme)
+        if name in ds.variables:
+            ok = ~ds[name].isin([3, 4])
+            good = ok if good is None else good & ok
+    if PREPARE_FLAG in ds.variables:
+        used = ds[PREPARE_FLAG] == 0
+        ds = ds.assign(depth=ds["depth"].where(used))
+        good = used if good is None else good & used
     if good is None:
         return ds
     out = ds.copy()
