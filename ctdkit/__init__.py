@@ -45,8 +45,14 @@ from ctdkit.profile import (
 from ctdkit.qc import (
     FLAG_BITS,
     QCResult,
+    argo_qc,
+    chain_qc,
     despike_array,
+    flag_report,
     median_mad_array,
+    prepare,
+    prepare_summary,
+    qartod,
     stuck_value_array,
     wild_edit_array,
 )
@@ -158,6 +164,12 @@ __all__ = [
     "wild_edit",
     "wild_edit_array",
     "write_netcdf",
+    "argo_qc",
+    "chain_qc",
+    "flag_report",
+    "prepare",
+    "prepare_summary",
+    "qartod",
     "__version__",
 ]
 

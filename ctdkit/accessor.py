@@ -48,6 +48,12 @@ class CtdAccessor:
         """Counts per flag reason; see :func:`ctdkit.qc_summary`."""
         return processing.qc_summary(self._ds, variable)
 
-    def gradient(self, method: processing.GradientMethod = "diff", **kwargs: Any) -> xr.Dataset:
+    def prepare(self, **kwargs: Any) -> xr.Dataset:
+        """Raw-cast preparation (flags only); see :func:`ctdkit.prepare`."""
+        from ctdkit.qc.prepare import prepare
+
+        return prepare(self._ds, **kwargs)
+
+    def gradient(self, method: str = "auto", **kwargs: Any) -> xr.Dataset:
         """Vertical gradient −dT/dz; see :func:`ctdkit.vertical_gradient`."""
-        return processing.vertical_gradient(self._ds, method, **kwargs)
+        return processing.vertical_gradient(self._ds, method, **kwargs)  # type: ignore[arg-type]

@@ -17,7 +17,7 @@ def cli(capsys, *args):
 
 
 def test_qc_builtin_json_subprocess(run_cli):
-    r = run_cli("qc", "--profile", "thesis-parabola", "--json")
+    r = run_cli("qc", "--profile", "thesis-parabola", "--method", "thesis", "--json")
     assert r.returncode == 0, r.stderr
     info = json.loads(r.stdout)
     assert info["n_samples"] == 601 and info["n_flagged"] == 0
@@ -26,13 +26,14 @@ def test_qc_builtin_json_subprocess(run_cli):
 
 def test_qc_real_cast_methods_and_out(capsys, shared_data, tmp_path):
     cast = shared_data / "ctd" / "CTD_with_sigma_e00.cnv"
-    status, out, err = cli(capsys, "qc", cast, "--json", "--max-dt", "none", "--max-dz", "none")
+    args = ("--method", "thesis", "--json", "--max-dt", "none", "--max-dz", "none")
+    status, out, err = cli(capsys, "qc", cast, *args)
     assert status == 0, err
     assert json.loads(out)["n_flagged"] == 0
     status, out, _ = cli(capsys, "qc", cast, "--method", "median-mad", "--json")
     assert json.loads(out)["flags"]["median_mad"] == 4  # MANIFEST: 4 tiny spikes
     path = tmp_path / "flagged.nc"
-    status, out, err = cli(capsys, "qc", cast, "--out", path)
+    status, out, err = cli(capsys, "qc", cast, "--method", "thesis", "--out", path)
     assert status == 0, err
     assert "flagged:" in out and path.exists()
     back = ctdkit.read_netcdf(path)
@@ -52,7 +53,7 @@ def test_gradient_json_plot_and_methods(capsys, tmp_path):
     args = ("gradient", "--profile", "thesis-parabola", "--method", "moving-average")
     status, out, _ = cli(capsys, *args, "--window", "20", "--despike", "--table")
     assert status == 0 and "max gradient:  0.2249 °C/m at 15.00 m" in out
-    assert len(out.splitlines()) == 2 + 581
+    assert len(out.splitlines()) == 3 + 581  # method, samples, maximum, then the table
 
 
 def test_gradient_raw_cast_down_leg(capsys, shared_data):
@@ -77,7 +78,8 @@ def test_cli_error_paths(capsys):
         "0",
     )
     assert status == 1 and "window must be a positive integer" in err
-    status, _, err = cli(capsys, "qc", "--profile", "thesis-parabola", "--max-dt", "-2")
+    args = ("--method", "thesis", "--max-dt", "-2")
+    status, _, err = cli(capsys, "qc", "--profile", "thesis-parabola", *args)
     assert status == 1 and "max_dt must be finite and > 0" in err
     status, _, err = cli(capsys, "qc", "--profile", "thesis-parabola", "--leg", "down")
     assert status == 1 and "split_legs needs one raw cast" in err

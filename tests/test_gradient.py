@@ -138,9 +138,11 @@ def test_vertical_gradient_uses_flags_and_picks_the_down_leg():
     t = np.where(np.arange(z.size) < 200, 20 - 0.2 * z, 20 - 0.1 * z)  # up-leg differs
     t[50] += 3.0
     ds = ctdkit.make_profile(depth=z, temperature=t)
-    g = ctdkit.vertical_gradient(ctdkit.despike(ds), "diff")  # leg='auto' → down-leg
+    with pytest.warns(ctdkit.CtdkitWarning, match="2 °C/m rule"):  # the legs differ: 50 % flagged
+        flagged = ctdkit.despike(ds)
+    g = ctdkit.vertical_gradient(flagged, "diff")  # leg='auto' → down-leg
     np.testing.assert_allclose(g["gradient"].values[np.isfinite(g["gradient"].values)], 0.2)
-    assert "leg 0 (down)" in g.attrs["history"]
+    assert "prepared down leg" in g.attrs["history"]  # ctdkit.prepare: the down leg
     up = ctdkit.vertical_gradient(ds, "bin", leg="up")
     np.testing.assert_allclose(up["gradient"].values, 0.1)
     spiky = ctdkit.vertical_gradient(ds, "diff")  # no flags: the spike shows
@@ -149,7 +151,9 @@ def test_vertical_gradient_uses_flags_and_picks_the_down_leg():
 
 def test_vertical_gradient_error_paths():
     ds = ctdkit.datasets.load("thesis-parabola")
-    with pytest.raises(ValueError, match="method must be one of 'diff', 'moving-average', 'bin'"):
+    with pytest.raises(
+        ValueError, match="method must be one of 'auto', 'diff', 'moving-average', 'bin'"
+    ):
         ctdkit.vertical_gradient(ds, "spline")
     with pytest.raises(ValueError, match="leg must be one of 'auto', 'all', 'down', 'up'"):
         ctdkit.vertical_gradient(ds, leg="sideways")

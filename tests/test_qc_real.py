@@ -46,7 +46,10 @@ def test_median_mad_finds_the_manifest_spikes(sigma):
 
 def test_thesis_defaults_on_one_metre_bins_reject_almost_everything(sigma):
     # documented limitation: 0.5 m depth jumps are exceeded by every 1 m bin, and ctdkit says so
-    with pytest.warns(ThresholdWarning, match=r"median depth step 0.99\d* m exceeds max_dz=0.5 m"):
+    with (
+        pytest.warns(ThresholdWarning, match=r"median depth step 0.99\d* m exceeds max_dz=0.5 m"),
+        pytest.warns(ThresholdWarning, match="the 2 °C/m rule flags the thermocline"),
+    ):
         s = ctdkit.qc_summary(ctdkit.despike(sigma))
     assert s["flags"]["depth_jump"] == s["n_samples"] - 1
 
@@ -77,7 +80,7 @@ def test_raw_cast_wild_edit_and_down_leg_gradient(spiked):
     out = ctdkit.wild_edit(spiked)
     assert kept(out) >= 0.99
     g = ctdkit.vertical_gradient(out, "bin", spacing=1.0)  # leg='auto': the down-leg
-    assert "(down)" in g.attrs["history"]
+    assert "prepared down leg" in g.attrs["history"]
     # MANIFEST: −0.74 °C/m at 60 m with bin-centre spacing on pressure; ctdkit divides by the
     # distance between the bins' mean depths, which are further apart in this heaving descent
     assert 0.55 < float(g["max_gradient"]) < 0.75

@@ -29,6 +29,7 @@ SUBCOMMANDS = (
     "replay",
     "compare",
     "reproduce",
+    "prepare",
 )
 
 

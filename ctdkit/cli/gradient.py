@@ -16,15 +16,16 @@ def register(sub: Any) -> None:
         "gradient",
         help="vertical temperature gradient -dT/dz (first difference, moving average or bins)",
         description="Compute G = -dT/dz (positive where temperature falls with depth) of FILE and "
-        "report the depth and value of its maximum.  On a raw cast with several legs the first "
-        "down-leg is used unless --leg says otherwise.",
+        "report the depth and value of its maximum.  A raw cast is first prepared (ctdkit "
+        "prepare: in air, glitches, soak, loops and the up leg left out) and binned to 1 m; a "
+        "binned cast gets the first difference.",
     )
     add_input(p)
     p.add_argument(
         "--method",
-        choices=("diff", "moving-average", "bin"),
-        default="diff",
-        help="estimator (default diff)",
+        choices=("auto", "diff", "moving-average", "bin"),
+        default="auto",
+        help="estimator (default auto: bin on a raw cast, diff on a binned one)",
     )
     p.add_argument(
         "--window",
@@ -48,6 +49,11 @@ def register(sub: Any) -> None:
         help="samples of a raw cast to use (default auto: first down-leg)",
     )
     p.add_argument(
+        "--no-prepare",
+        action="store_true",
+        help="do not prepare a raw cast (use every sample of the chosen leg)",
+    )
+    p.add_argument(
         "--despike",
         action="store_true",
         help="flag spikes with the thesis rule first and leave them out",
@@ -63,6 +69,8 @@ def run(args: argparse.Namespace) -> int:
     import ctdkit
 
     ds = load_input(args)
+    if getattr(args, "file", None):  # errors name the file
+        ds.attrs.setdefault("source_file", str(args.file))
     if args.despike:
         ds = ctdkit.despike(ds, args.variable)
     g = ctdkit.vertical_gradient(
@@ -72,11 +80,19 @@ def run(args: argparse.Namespace) -> int:
         spacing=args.spacing,
         variable=args.variable,
         leg=args.leg,
+        prepare=False if args.no_prepare else None,
     )
+    method = str(g.attrs["gradient_method"])
     info: dict[str, Any] = {
-        "method": args.method,
-        "window": args.window if args.method == "moving-average" else None,
-        "spacing": args.spacing if args.method == "bin" else None,
+        "method": method,
+        "window": args.window if method == "moving-average" else None,
+        "spacing": args.spacing if method == "bin" else None,
+        "samples": {
+            "used": g.attrs["gradient_samples_used"],
+            "total": g.attrs["gradient_samples_total"],
+            "which": g.attrs["gradient_samples"],
+            "prepared": bool(g.attrs["gradient_prepared"]),
+        },
         "n_levels": int(g.sizes["level"]),
         "z_max_gradient": g["z_max_gradient"].values,
         "max_gradient": g["max_gradient"].values,
@@ -87,14 +103,16 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         import ctdkit.plot
 
-        ctdkit.plot.save(ctdkit.plot.plot_gradient(g, label=args.method), args.plot)
+        ctdkit.plot.save(ctdkit.plot.plot_gradient(g, label=method), args.plot)
         info["plot"] = args.plot
     if args.json:
         emit_json(info)
         return 0
     z = np.atleast_1d(info["z_max_gradient"])
     v = np.atleast_1d(info["max_gradient"])
-    print(f"method:          {args.method} ({info['n_levels']} levels)")
+    print(f"method:          {method} ({info['n_levels']} levels)")
+    used = info["samples"]
+    print(f"samples:         {used['used']} of {used['total']} ({used['which']})")
     for k, (zk, vk) in enumerate(zip(z, v, strict=True)):
         tag = f"cast {k}: " if z.size > 1 else ""
         print(f"{tag}max gradient:  {vk:.4f} °C/m at {zk:.2f} m  (-dT/dz)")

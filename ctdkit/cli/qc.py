@@ -1,4 +1,10 @@
-"""``ctdkit qc FILE``: flag spikes (nothing dropped), print counts per reason."""
+"""``ctdkit qc FILE``: flag suspect samples (nothing dropped), print counts per reason.
+
+The default (``--method auto``) prepares a raw cast (:func:`ctdkit.prepare`)
+and runs the IOOS QARTOD tests (:func:`ctdkit.qartod`); a thermistor chain gets
+the tests along time (:func:`ctdkit.chain_qc`).  ``thesis``, ``wild-edit`` and
+``median-mad`` are the single tests as before.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +13,8 @@ from typing import Any
 
 from ctdkit.cli._common import add_common, add_input, emit_json, load_input
 
-METHODS = ("thesis", "wild-edit", "median-mad")
+METHODS = ("auto", "qartod", "argo", "chain", "thesis", "wild-edit", "median-mad")
+_FIELD = ("qartod", "argo", "chain")
 
 
 def _threshold(text: str) -> float | None:
@@ -24,13 +31,23 @@ def register(sub: Any) -> None:
     """Add the ``qc`` subcommand."""
     p = sub.add_parser(
         "qc",
-        help="flag spikes (thesis rule, Wild Edit or median/MAD) and count flags per reason",
+        help="flag suspect samples (QARTOD, Argo, chain, thesis rule, Wild Edit, median/MAD) "
+        "and count flags per reason",
         description="Flag suspect samples of FILE (nothing is dropped), print the number of "
         "samples and of flags per reason, optionally write the flagged Dataset.  The tests run "
         "along the samples in time order, over the whole record (both legs) unless --leg.",
     )
     add_input(p)
-    p.add_argument("--method", choices=METHODS, default="thesis", help="QC test (default thesis)")
+    p.add_argument(
+        "--method",
+        choices=METHODS,
+        default="auto",
+        help="QC tests (default auto: prepare + qartod on a cast, chain on a thermistor chain)",
+    )
+    p.add_argument(
+        "--instrument",
+        help="instrument class for the QARTOD limits (ctd, argo, thermistor, xbt, glider)",
+    )
     p.add_argument("--variable", default="temperature", help="variable to test")
     p.add_argument(
         "--max-dt", type=_threshold, default=0.5, help="thesis: temperature jump [°C] (none: off)"
@@ -59,9 +76,16 @@ def run(args: argparse.Namespace) -> int:
     import ctdkit
 
     ds = load_input(args)
+    if getattr(args, "file", None):  # errors name the file
+        ds.attrs.setdefault("source_file", str(args.file))
     if args.leg != "all":
         ds = ctdkit.select_leg(ds, args.leg)
-    if args.method == "thesis":
+    method = args.method
+    if method == "auto":
+        method = "chain" if ctdkit.qc.is_chain(ds) else "qartod"
+    if method in _FIELD:
+        return _run_field(args, ds, method)
+    if method == "thesis":
         out = ctdkit.despike(
             ds,
             args.variable,
@@ -90,6 +114,52 @@ def run(args: argparse.Namespace) -> int:
     for reason, count in info["flags"].items():
         if count:
             print(f"  {reason + ':':<18}{count}")
+    if args.out:
+        print(f"wrote {args.out}")
+    return 0
+
+
+def _run_field(args: argparse.Namespace, ds: Any, method: str) -> int:
+    """QARTOD, Argo or chain tests (with ``prepare`` on a raw cast); QARTOD-scale flags."""
+    import ctdkit
+
+    if method == "chain":
+        out = ctdkit.chain_qc(ds, args.variable)
+    else:
+        out = ctdkit.prepare(ds)
+        if method == "qartod":
+            out = ctdkit.qartod(out, args.variable, instrument=args.instrument)
+        else:
+            out = ctdkit.argo_qc(out, args.variable)
+    info: dict[str, Any] = ctdkit.flag_report(out, args.variable)
+    in_air = info["flags"].get("in_air", 0)
+    in_water = info["n_samples"] - in_air
+    info = {
+        **info,
+        "n_in_water": in_water,
+        "percent_flagged_in_water": 100.0 * (info["n_flagged"] - in_air) / max(1, in_water),
+        "variable": args.variable,
+        "method": method,
+        "prepared": ctdkit.qc.PREPARE_FLAG in out.variables,
+    }
+    if args.out:
+        from ctdkit.io import write_netcdf
+
+        write_netcdf(out, args.out)
+        info["out"] = args.out
+    if args.json:
+        emit_json(info)
+        return 0
+    print(f"samples:  {info['n_samples']} ({args.variable}, method {method})")
+    print(
+        f"flagged:  {info['n_flagged']} bad ({in_air} in air; "
+        f"{info['percent_flagged_in_water']:.2f} % of the samples in water)"
+    )
+    if info["n_unused"]:
+        print(f"unused:   {info['n_unused']} good but not the down profile (soak, loops, up leg)")
+    for reason, count in info["flags"].items():
+        if count:
+            print(f"  {reason + ':':<26}{count}")
     if args.out:
         print(f"wrote {args.out}")
     return 0

@@ -13,6 +13,8 @@ from ctdkit.exceptions import InsufficientDataWarning
 from ctdkit.gradient import kernels as _gradient
 from ctdkit.profile import add_history, profile_arrays, select_leg, split_legs, vertical_dim
 from ctdkit.qc.dataset import apply_flags
+from ctdkit.qc.prepare import PREPARE_FLAG, is_raw_cast
+from ctdkit.qc.prepare import prepare as prepare_cast
 from ctdkit.variables import CAST_DIM, SAMPLE_DIM
 
 __all__ = ["GRADIENT_METHODS", "LEVEL_DIM", "gradient_to_dataset", "vertical_gradient"]
@@ -52,13 +54,14 @@ def _pick_leg(ds: xr.Dataset, leg: LegChoice | int) -> tuple[xr.Dataset, str]:
 
 def vertical_gradient(
     ds: xr.Dataset,
-    method: GradientMethod = "diff",
+    method: GradientMethod | Literal["auto"] = "auto",
     *,
     window: int = 10,
     spacing: float = 1.0,
     variable: str = "temperature",
     leg: LegChoice | int = "auto",
     use_flags: bool = True,
+    prepare: bool | None = None,
 ) -> xr.Dataset:
     """Vertical gradient ``G = −dT/dz`` of a cast or of a stack of casts.
 
@@ -66,9 +69,12 @@ def vertical_gradient(
     ----------
     ds : xarray.Dataset
         Raw or binned cast(s).
-    method : {'diff', 'moving-average', 'bin'}, default 'diff'
+    method : {'auto', 'diff', 'moving-average', 'bin'}, default 'auto'
         First difference (eq. 4.1–4.4), moving average of it over ``window``
         points (eq. 4.5) or fixed-spacing bins of ``spacing`` (fig. 4.7).
+        ``'auto'``: bins of ``spacing`` (1 m) on a raw cast
+        (:func:`ctdkit.qc.is_raw_cast`) — a first difference between 24 Hz
+        samples 4 cm apart is noise — and the first difference otherwise.
     window : int, default 10
         Moving-average window [points] (``'moving-average'`` only).
     spacing : float, default 1.0
@@ -83,14 +89,19 @@ def vertical_gradient(
         Leave out samples flagged in the variable's flag variable, if any, and
         samples whose Argo QC flag (``<variable>_qc`` or ``pressure_qc``) is not
         in :data:`ctdkit.io.netcdf.ARGO_GOOD_FLAGS`.
+    prepare : bool, optional
+        Run :func:`ctdkit.prepare` first (in air, glitches, soak, down leg,
+        loops).  Default: on a raw cast not prepared yet.  A prepared cast uses
+        the samples of its down profile (``leg='auto'``).
 
     Returns
     -------
     xarray.Dataset
         ``gradient`` (G) and ``dtdz`` along dim ``level`` with the coordinate
         ``depth`` (position of each value), plus ``max_gradient`` and
-        ``z_max_gradient`` per cast; ``attrs`` hold method, window, spacing
-        and history.
+        ``z_max_gradient`` per cast; ``attrs`` hold method, window, spacing,
+        ``gradient_samples_used`` / ``gradient_samples_total`` (samples left
+        after legs and flags), ``gradient_prepared`` and history.
 
     Raises
     ------
@@ -112,11 +123,29 @@ def vertical_gradient(
     >>> round(float(g["max_gradient"]), 3), float(g["z_max_gradient"])
     (0.225, 15.0)
     """
-    check_choice(method, "method", GRADIENT_METHODS)
-    ds, leg_note = _pick_leg(ds, leg)
+    check_choice(method, "method", ("auto", *GRADIENT_METHODS))
+    raw = is_raw_cast(ds)
+    if prepare is None:
+        prepare = raw and PREPARE_FLAG not in ds.variables
+    if prepare:  # a leg asked for by name: only what is bad in every leg
+        chosen = leg == "auto"
+        ds = prepare_cast(ds, surface_soak=chosen, down_leg=chosen, loops=chosen)
+    if method == "auto":
+        method = "bin" if raw else "diff"
+    total = int(ds[variable].size) if variable in ds.variables else 0
+    if PREPARE_FLAG in ds.variables and leg == "auto" and use_flags:
+        leg_note = "prepared down leg"
+    else:
+        ds, leg_note = _pick_leg(ds, leg)
     if use_flags:
         ds = apply_flags(ds, variable)
     values, depth, dims = profile_arrays(ds, variable)
+    used = int((np.isfinite(values) & np.isfinite(depth)).sum())
+    if used == 0 and total:
+        raise ValueError(
+            f"{ds.attrs.get('source_file', 'profile')}: every sample of {variable} is flagged "
+            f"or missing ({total} samples, {leg_note}): no gradient"
+        )
     if method == "diff":
         res = _gradient.first_difference(depth, values)
         call = "first difference"
@@ -127,7 +156,16 @@ def vertical_gradient(
         res = _gradient.bin_gradient(depth, values, spacing)
         call = f"bins of {spacing} m"
     _check_some_gradient(res, values, depth, ds, variable)
-    return gradient_to_dataset(res, ds, dims[:-1], f"vertical_gradient: {call}, {leg_note}")
+    out = gradient_to_dataset(
+        res, ds, dims[:-1], f"vertical_gradient: {call}, {leg_note}, {used} of {total} samples"
+    )
+    out.attrs.update(
+        gradient_samples_used=used,
+        gradient_samples_total=total,
+        gradient_samples=leg_note,
+        gradient_prepared=int(PREPARE_FLAG in ds.variables),
+    )
+    return out
 
 
 def _check_some_gradient(

@@ -11,6 +11,7 @@ cast or on a stack of casts (``cast`` dimension first).
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -18,7 +19,7 @@ import numpy as np
 import xarray as xr
 
 from ctdkit._validation import check_choice
-from ctdkit.exceptions import ProfileSchemaError
+from ctdkit.exceptions import ProfileSchemaError, ThresholdWarning
 from ctdkit.profile import add_history, profile_arrays
 from ctdkit.qc import kernels as _qc
 
@@ -91,6 +92,13 @@ def despike(
         A copy with the flag variable (bits ``missing``, ``temperature_jump``,
         ``depth_jump``, ``gradient``) and a ``history`` line with the counts.
 
+    Warns
+    -----
+    ThresholdWarning
+        When more than 20 % of the samples (of a cast of at least 20) are
+        flagged: the rule, made for 1 Hz vehicle data, is flagging the
+        thermocline.  The flags are unchanged.
+
     Examples
     --------
     >>> import numpy as np, ctdkit
@@ -114,7 +122,31 @@ def despike(
         engine=engine,
     )
     call = f"despike(max_dt={max_dt}, max_dz={max_dz}, max_dtdz={max_dtdz}, max_run={max_run})"
+    warn_if_flags_most(result, ds, DESPIKE_WARN_FRACTION)
     return _store_flags(ds, variable, dims, result, call)
+
+
+#: Share of a cast above which :func:`despike` warns that the thesis rule is misapplied.
+DESPIKE_WARN_FRACTION = 0.2
+
+
+def warn_if_flags_most(result: _qc.QCResult, ds: xr.Dataset, fraction: float) -> None:
+    """Warn (:class:`~ctdkit.exceptions.ThresholdWarning`) when despike flags > ``fraction``.
+
+    The 2 °C/m rule of §4.2.1 was made for 1 Hz samples of a vehicle crossing
+    the thermocline slowly; on a lake or a binned cast it flags the thermocline
+    itself.  The flags are kept as they are: only a warning says so.
+    """
+    tested = max(1, result.n_samples)
+    share = result.n_flagged / tested
+    if share > fraction and tested >= 20:  # a handful of samples is no cast to judge
+        warnings.warn(
+            f"{ds.attrs.get('source_file', 'profile')}: despike flagged {result.n_flagged} of "
+            f"{tested} samples ({100 * share:.0f} %): the 2 °C/m rule flags the thermocline of "
+            "this cast: it was made for 1 Hz vehicle data; see method='qartod'",
+            ThresholdWarning,
+            stacklevel=3,
+        )
 
 
 def wild_edit(

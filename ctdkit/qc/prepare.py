@@ -39,6 +39,7 @@ from ctdkit.exceptions import ProfileSchemaError
 from ctdkit.profile import add_history, vertical_dim
 from ctdkit.qc import rules as _rules
 from ctdkit.qc.dataset import flag_name, stuck_value
+from ctdkit.qc.kernels import FLAG_BITS
 from ctdkit.variables import CAST_DIM, SAMPLE_DIM
 
 __all__ = [
@@ -280,9 +281,12 @@ def prepare(
         # on the depths of the good samples: a glitch must not count as metres travelled
         good = xr.DataArray((flags & PREPARE_BAD) == 0, dims=(SAMPLE_DIM,))
         for name in names:
-            view = out.assign({"depth": out["depth"].where(good), name: out[name].where(good)})
-            done = stuck_value(view, name)
-            out[flag_name(name)] = done[flag_name(name)]
+            hide = {v: out[v].where(good) for v in ("depth", "temperature", name)}
+            done = stuck_value(out.assign(hide), name)
+            qc = done[flag_name(name)].copy()
+            hidden = ~good.values & np.isfinite(out[name].values)  # not missing: in air
+            qc.values[hidden] &= np.uint8(~FLAG_BITS["missing"] & 0xFF)
+            out[flag_name(name)] = qc
             out[name].attrs = done[name].attrs
             out.attrs["history"] = done.attrs["history"]
     if not (flags == 0).any():

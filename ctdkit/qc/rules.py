@@ -333,9 +333,15 @@ def loop_edit_array(
     after[hi + 1 :] = True
     seg = slice(lo, hi + 1)
     loop = np.zeros(z.size, dtype=bool)
-    # re-crossing depths already sampled (on the median-smoothed depth: noise is not a loop)
-    run_max = np.maximum.accumulate(smooth[seg])
-    loop[seg] = smooth[seg] < run_max - 0.02
+    # re-crossing depths already sampled, on the depth median-smoothed over ~0.25 s
+    # (at 24 Hz pressure noise is no loop; a 4 Hz or slower record is used as it is)
+    zl = z
+    if s is not None and np.isfinite(s).all() and z.size > 2:
+        w = int(round(0.25 / max(float(np.median(np.diff(s))), 1e-9)))
+        if w >= 3:
+            zl = ndimage.median_filter(z, size=w | 1, mode="nearest")
+    run_max = np.maximum.accumulate(zl[seg])
+    loop[seg] = zl[seg] < run_max - 0.02
     vmin = float("nan")
     if s is not None:
         if np.isfinite(s[seg]).all() and hi - lo >= 2:
@@ -345,7 +351,7 @@ def loop_edit_array(
             k = np.arange(lo, hi + 1)
             a, b = np.clip(k - h, lo, hi), np.clip(k + h, lo, hi)
             with np.errstate(invalid="ignore", divide="ignore"):
-                v = (smooth[b] - smooth[a]) / (s[b] - s[a])
+                v = (zl[b] - zl[a]) / (s[b] - s[a])
             if min_velocity is None:
                 rate = float(np.nanmedian(v[v > 0])) if (v > 0).any() else 0.0
                 vmin = velocity_fraction * rate
