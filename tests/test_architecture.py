@@ -20,6 +20,7 @@ KERNELS = [
     "slopes",
     "spacing",
     "qc/kernels",
+    "qc/rules",
     "gradient/kernels",
     "thermocline",
 ]

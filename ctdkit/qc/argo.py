@@ -126,7 +126,7 @@ def argo_qc(
         elif test == "stuck_value":
             f = _on_levels(use, v, _rules.argo_stuck_value_array)
         else:
-            sigma = potential_density(ds, pressure)
+            sigma = potential_density(ds, pressure, variable)
             if sigma is None:
                 f = np.full(values.shape, _rules.NOT_EVALUATED, dtype=np.uint8)
             else:

@@ -200,7 +200,9 @@ def _is_salinity(variable: str) -> bool:
     return variable.startswith(("salinity", "psal", "sal"))
 
 
-def potential_density(ds: xr.Dataset, pressure: np.ndarray) -> np.ndarray | None:
+def potential_density(
+    ds: xr.Dataset, pressure: np.ndarray, variable: str = "temperature"
+) -> np.ndarray | None:
     """Potential density anomaly σθ [kg/m³] from ``salinity`` and ``temperature`` (TEOS-10, gsw).
 
     Parameters
@@ -209,18 +211,28 @@ def potential_density(ds: xr.Dataset, pressure: np.ndarray) -> np.ndarray | None
         Profile with ``temperature`` [°C] and ``salinity`` [PSS-78].
     pressure : numpy.ndarray
         Sea pressure [dbar], shape of ``temperature``.
+    variable : str, default 'temperature'
+        The tested variable: its sensor pair is used (``temperature_2`` with
+        ``salinity_2`` when present, so a failed primary sensor does not flag
+        the secondary's density).
 
     Returns
     -------
     numpy.ndarray or None
         σθ = ρ(SA, CT, 0) − 1000 (``gsw.sigma0``); None without salinity.
     """
-    if "salinity" not in ds.variables or "temperature" not in ds.variables:
+    suffix = variable.split("_", 1)[1] if "_" in variable else ""
+    pair = [f"{base}_{suffix}" if suffix else base for base in ("temperature", "salinity")]
+    tname, sname = (
+        p if p in ds.variables else base
+        for p, base in zip(pair, ("temperature", "salinity"), strict=True)
+    )
+    if sname not in ds.variables or tname not in ds.variables:
         return None
     import gsw
 
-    sp = np.asarray(ds["salinity"].broadcast_like(ds["temperature"]).values, dtype=np.float64)
-    t = np.asarray(ds["temperature"].values, dtype=np.float64)
+    sp = np.asarray(ds[sname].broadcast_like(ds[tname]).values, dtype=np.float64)
+    t = np.asarray(ds[tname].values, dtype=np.float64)
     lon = float(ds.attrs.get("longitude", 0.0) or 0.0)
     lat = float(ds.attrs.get("latitude", 0.0) or 0.0)
     with np.errstate(invalid="ignore"):
@@ -316,7 +328,7 @@ def qartod(
         if "pressure" in ds.variables
         else depth
     )
-    sigma = potential_density(ds, pressure) if "density_inversion" in chosen else None
+    sigma = potential_density(ds, pressure, variable) if "density_inversion" in chosen else None
     # ioos_qc 3.0 truncates time steps to whole seconds: pass time in sampling
     # intervals ("ticks") and scale the limits, so 4 Hz and 24 Hz casts are tested
     ticks, dt = None, 1.0
