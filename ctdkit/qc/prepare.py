@@ -288,7 +288,10 @@ def prepare(
             qc.values[hidden] &= np.uint8(~FLAG_BITS["missing"] & 0xFF)
             out[flag_name(name)] = qc
             out[name].attrs = done[name].attrs
-            out.attrs["history"] = done.attrs["history"]
+            n_stuck = int(np.count_nonzero(qc.values & FLAG_BITS["stuck_value"]))
+            out = add_history(
+                out, f"prepare: stuck_value on {name} (samples not in air): {n_stuck} flagged"
+            )
     if not (flags == 0).any():
         raise ValueError(f"{_where(ds)}: every sample is flagged by prepare: {lines}")
     return out
