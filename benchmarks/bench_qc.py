@@ -4,7 +4,9 @@ Run on demand: ``python benchmarks/bench_qc.py [--samples N] [--real PATH]``.
 
 * synthetic: N samples (default 10 million, seeded) as 1000 casts of 24 Hz samples at 1 m/s
   (0.04 m apart) through a thermocline, with 0.002 °C noise and injected spikes;
-* real: the largest shared cast, ``ctd/CTD-spiked-unfiltered.cnv.bz2`` (71,325 scans, down-leg).
+* real: the largest shared cast, ``ctd/CTD-spiked-unfiltered.cnv.bz2`` (71,325 scans, down-leg);
+  and the raw-cast preparation (``ctdkit.prepare``), QARTOD and the default gradient on all
+  its scans.
 
 ctdkit: thesis despike (numba) + bin gradient on all casts at once (and the Wild Edit for the
 same algorithm as python-ctd).  python-ctd: ``ctd.despike`` (Wild Edit, rolling window) +
@@ -137,11 +139,27 @@ def main() -> None:
         t_we = best(lambda: ctdkit_pipeline(zr, tr, "wild"), 20)
         t_p = best(lambda: pyctd_pipeline([zr], [tr]), 3)
         report(f"real ({real.name}, down-leg)", tr.size, t_k, t_we, t_p, tr.size)
-        ds = best(lambda: ctdkit.vertical_gradient(ctdkit.despike(down), "bin"), 10)
+        ds = best(lambda: ctdkit.vertical_gradient(ctdkit.despike(down), "bin", prepare=False), 10)
         print(
             f"  Dataset API despike + vertical_gradient('bin'): {ds:.4f} s "
             f"({tr.size / ds / 1e6:.2f} M samples/s)"
         )
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            whole = ctdkit.read(real)
+        n_all = whole.sizes["sample"]
+        for label, fn in (
+            ("prepare", lambda: ctdkit.prepare(whole)),
+            ("prepare + qartod", lambda: ctdkit.qartod(ctdkit.prepare(whole))),
+            (
+                "vertical_gradient (default: prepare + 1 m bins)",
+                lambda: ctdkit.vertical_gradient(whole),
+            ),
+        ):
+            dt = best(fn, 3)
+            print(
+                f"  {label} on all {n_all:,} scans: {dt:.3f} s ({n_all / dt / 1e6:.2f} M scans/s)"
+            )
     else:
         print(f"real cast not found: {real}")
 
