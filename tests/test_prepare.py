@@ -156,7 +156,10 @@ def test_bad_input_no_water_and_everything_flagged():
         warnings.simplefilter("ignore")
         good = ds.copy()
         good["qc_flag"] = ("sample", np.full(ds.sizes["sample"], 2, dtype=np.uint8))  # all spikes
-        with pytest.raises(ValueError, match="synthetic.cnv: every sample of temperature"):
+        with pytest.raises(
+            ValueError,
+            match="synthetic.cnv: no finite gradient of temperature: every sample is flagged",
+        ):
             ctdkit.vertical_gradient(good)
 
 

@@ -7,7 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.cli._common import add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import add_common, add_input, emit_json
+from ctdkit.cli.prepare import load_cast
 
 
 def register(sub: Any) -> None:
@@ -68,9 +69,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit gradient``."""
     import ctdkit
 
-    ds = load_input(args)
-    if getattr(args, "file", None):  # errors name the file
-        ds.attrs.setdefault("source_file", str(args.file))
+    ds = load_cast(args)
     if args.despike:
         ds = ctdkit.despike(ds, args.variable)
     g = ctdkit.vertical_gradient(

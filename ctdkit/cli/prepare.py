@@ -45,14 +45,31 @@ def register(sub: Any) -> None:
     p.set_defaults(func=run)
 
 
+def load_cast(args: argparse.Namespace) -> Any:
+    """:func:`load_input` with the file name in ``attrs['source_file']`` (errors name it)."""
+    ds = load_input(args)
+    if getattr(args, "file", None):
+        ds.attrs.setdefault("source_file", str(args.file))
+    return ds
+
+
+def write_and_emit(args: argparse.Namespace, out: Any, info: dict[str, Any]) -> bool:
+    """Write ``--out`` if given (noted in ``info``); print JSON with ``--json`` (then True)."""
+    if getattr(args, "out", None):
+        from ctdkit.io import write_netcdf
+
+        write_netcdf(out, args.out)
+        info["out"] = args.out
+    if args.json:
+        emit_json(info)
+    return bool(args.json)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit prepare``."""
     import ctdkit
-    from ctdkit.io import write_netcdf
 
-    ds = load_input(args)
-    if getattr(args, "file", None):  # errors name the file
-        ds.attrs.setdefault("source_file", str(args.file))
+    ds = load_cast(args)
     out = ctdkit.prepare(
         ds,
         in_air=not args.no_in_air,
@@ -65,10 +82,8 @@ def run(args: argparse.Namespace) -> int:
         min_velocity=args.min_velocity,
         max_soak_depth=args.max_soak_depth,
     )
-    write_netcdf(out, args.out)
-    info: dict[str, Any] = {**ctdkit.prepare_summary(out), "out": args.out}
-    if args.json:
-        emit_json(info)
+    info: dict[str, Any] = ctdkit.prepare_summary(out)
+    if write_and_emit(args, out, info):
         return 0
     if not info["prepared"]:
         print("not one raw cast (binned, a stack or a chain): written unchanged")

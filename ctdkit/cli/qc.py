@@ -11,7 +11,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ctdkit.cli._common import add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import add_common, add_input
+from ctdkit.cli.prepare import load_cast, write_and_emit
 
 METHODS = ("auto", "qartod", "argo", "chain", "thesis", "wild-edit", "median-mad")
 _FIELD = ("qartod", "argo", "chain")
@@ -75,9 +76,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit qc``."""
     import ctdkit
 
-    ds = load_input(args)
-    if getattr(args, "file", None):  # errors name the file
-        ds.attrs.setdefault("source_file", str(args.file))
+    ds = load_cast(args)
     if args.leg != "all":
         ds = ctdkit.select_leg(ds, args.leg)
     method = args.method
@@ -100,13 +99,7 @@ def run(args: argparse.Namespace) -> int:
         out = ctdkit.median_mad(ds, args.variable)
     info: dict[str, Any] = ctdkit.qc_summary(out, args.variable)
     info = {**info, "variable": args.variable, "method": args.method}
-    if args.out:
-        from ctdkit.io import write_netcdf
-
-        write_netcdf(out, args.out)
-        info["out"] = args.out
-    if args.json:
-        emit_json(info)
+    if write_and_emit(args, out, info):
         return 0
     kept = info["n_samples"] - info["n_flagged"]
     print(f"samples:  {info['n_samples']} ({args.variable}, method {args.method})")
@@ -142,13 +135,7 @@ def _run_field(args: argparse.Namespace, ds: Any, method: str) -> int:
         "method": method,
         "prepared": ctdkit.qc.PREPARE_FLAG in out.variables,
     }
-    if args.out:
-        from ctdkit.io import write_netcdf
-
-        write_netcdf(out, args.out)
-        info["out"] = args.out
-    if args.json:
-        emit_json(info)
+    if write_and_emit(args, out, info):
         return 0
     print(f"samples:  {info['n_samples']} ({args.variable}, method {method})")
     print(

@@ -137,14 +137,15 @@ def vertical_gradient(
         leg_note = "prepared down leg"
     else:
         ds, leg_note = _pick_leg(ds, leg)
+    before = int(np.isfinite(ds[variable].values).sum()) if variable in ds.variables else 0
     if use_flags:
         ds = apply_flags(ds, variable)
     values, depth, dims = profile_arrays(ds, variable)
     used = int((np.isfinite(values) & np.isfinite(depth)).sum())
-    if used == 0 and total:
+    if used == 0 and before:  # (all-NaN data get the kernel's own message below)
         raise ValueError(
-            f"{ds.attrs.get('source_file', 'profile')}: every sample of {variable} is flagged "
-            f"or missing ({total} samples, {leg_note}): no gradient"
+            f"{ds.attrs.get('source_file', 'profile')}: no finite gradient of {variable}: every "
+            f"sample is flagged ({before} of {total} samples have a value, {leg_note})"
         )
     if method == "diff":
         res = _gradient.first_difference(depth, values)

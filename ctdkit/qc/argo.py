@@ -39,6 +39,11 @@ ARGO_TESTS = (
     "stuck_value",
     "density_inversion",
 )
+#: Argo tests 9 and 11: kernel, (shallow, deep) limits for temperature [°C] and salinity [PSU].
+THREE_POINT = {
+    "spike": (_rules.argo_spike_array, (6.0, 2.0), (0.9, 0.3)),
+    "gradient": (_rules.argo_gradient_array, (9.0, 3.0), (1.5, 0.5)),
+}
 #: Argo test 6 global ranges (temperature [°C], salinity [PSS-78]).
 GLOBAL_RANGE = {"temperature": (-2.5, 40.0), "salinity": (2.0, 41.0)}
 
@@ -107,20 +112,13 @@ def argo_qc(
             f = np.full(values.shape, _rules.NOT_EVALUATED, dtype=np.uint8)
         elif test == "pressure_increasing":
             f = _on_levels(use, pressure, _rules.argo_pressure_increasing_array)
-        elif test == "spike":
-            lim = (0.9, 0.3) if salt else (6.0, 2.0)
+        elif test in THREE_POINT:
+            kernel, t_lim, s_lim = THREE_POINT[test]
+            lim = s_lim if salt else t_lim
             f = _on_levels(
                 use,
                 v,
-                lambda x, p, lim=lim: _rules.argo_spike_array(x, p, shallow=lim[0], deep=lim[1]),
-                pressure,
-            )
-        elif test == "gradient":
-            lim = (1.5, 0.5) if salt else (9.0, 3.0)
-            f = _on_levels(
-                use,
-                v,
-                lambda x, p, lim=lim: _rules.argo_gradient_array(x, p, shallow=lim[0], deep=lim[1]),
+                lambda x, p, k=kernel, lim=lim: k(x, p, shallow=lim[0], deep=lim[1]),
                 pressure,
             )
         elif test == "stuck_value":

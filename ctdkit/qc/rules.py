@@ -337,9 +337,9 @@ def loop_edit_array(
     # (at 24 Hz pressure noise is no loop; a 4 Hz or slower record is used as it is)
     zl = z
     if s is not None and np.isfinite(s).all() and z.size > 2:
-        w = int(round(0.25 / max(float(np.median(np.diff(s))), 1e-9)))
-        if w >= 3:
-            zl = ndimage.median_filter(z, size=w | 1, mode="nearest")
+        width = int(round(0.25 / max(float(np.median(np.diff(s))), 1e-9)))
+        if width >= 3:
+            zl = ndimage.median_filter(z, size=width | 1, mode="nearest")
     run_max = np.maximum.accumulate(zl[seg])
     loop[seg] = zl[seg] < run_max - 0.02
     vmin = float("nan")
@@ -363,7 +363,7 @@ def loop_edit_array(
     full = [np.zeros(n, dtype=bool) for _ in range(3)]
     for f, part in zip(full, (soak, loop, after), strict=True):
         f[idx] = part
-    return LoopEdit(*full, int(idx[lo]), int(idx[ibot]), vmin, soak_depth)
+    return LoopEdit(full[0], full[1], full[2], int(idx[lo]), int(idx[ibot]), vmin, soak_depth)
 
 
 def _end_of_last_dwell(
