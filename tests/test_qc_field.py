@@ -141,7 +141,7 @@ def test_argo_tests_on_synthetic_profile():
     out = ctdkit.argo_qc(ds)
     assert np.flatnonzero(out["temperature_argo_spike"].values == 4).tolist() == [20, 150]
     assert np.flatnonzero(out["temperature_argo_pressure_increasing"].values == 4).tolist() == [60]
-    assert out["temperature_argo_density_inversion"].values[[99, 100]].tolist() == [3, 3]
+    assert out["temperature_argo_density_inversion"].values[[99, 100]].tolist() == [4, 4]
     assert np.flatnonzero(out["temperature_argo_gradient"].values == 4).tolist() == [20]
     assert (out["temperature_argo_stuck_value"].values == 1).all()
     stuck = ctdkit.argo_qc(ds.assign(temperature=("sample", np.full(p.size, 4.0))))

@@ -73,7 +73,7 @@ def argo_qc(
     Argo QC manual, tests 6 (global range: −2.5…40 °C, 2…41 PSU), 8 (pressure
     increasing), 9 (spike: 6 °C above / 2 °C below 500 dbar; 0.9 / 0.3 PSU),
     11 (gradient: 9 / 3 °C; 1.5 / 0.5 PSU), 13 (stuck value), 14 (density
-    inversion: 0.03 kg/m³, flag 3).  See :mod:`ctdkit.qc.rules`.
+    inversion: 0.03 kg/m³).  See :mod:`ctdkit.qc.rules`.
 
     Examples
     --------

@@ -77,7 +77,7 @@ INSTRUMENT_LIMITS: dict[str, dict[str, Any]] = {
         "flat": None,
         "density": (-0.03, -0.1),
     },
-    # lake thermistors (HOBO, RBRsolo, NexSens): −5…40 °C, fresh water
+    # lake thermistor chains: natural fresh water stays within −0.5…35 °C
     "thermistor": {
         "gross_fail": (-5.0, 40.0),
         "gross_suspect": (-0.5, 35.0),

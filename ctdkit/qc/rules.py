@@ -507,13 +507,13 @@ def argo_density_inversion_array(
 ) -> np.ndarray:
     """Argo real-time test 14 (density inversion): σθ falling by more than 0.03 kg/m³ downward.
 
-    Both levels of an inversion are flagged 3 (suspect), compared with the level
-    above and with the level below, as in the Argo manual since v3.4 (before: 4).
+    Both levels of an inversion fail (4), compared with the level above and with
+    the level below, the manual's action for temperature and salinity.
 
     Examples
     --------
     >>> argo_density_inversion_array([25.0, 25.1, 25.0, 25.3], [0, 2, 4, 6]).tolist()
-    [1, 3, 3, 1]
+    [1, 4, 4, 1]
     """
     s = as_float_array(sigma0, "sigma0", min_size=1)
     p = np.broadcast_to(as_float_array(pressure, "pressure"), s.shape)
@@ -522,7 +522,7 @@ def argo_density_inversion_array(
     bad = np.zeros(s.shape, dtype=bool)
     bad[..., 1:] |= down
     bad[..., :-1] |= down
-    return _argo_flags(bad, s, np.ones(s.shape, dtype=bool), SUSPECT)
+    return _argo_flags(bad, s, np.ones(s.shape, dtype=bool), FAIL)
 
 
 # ------------------------------------------------------------- thermistor chains along time
