@@ -49,6 +49,10 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
         ),
     },
     "Quality control": {
+        "ctdkit.qc.prepare": ("prepare", "prepare_summary"),
+        "ctdkit.qc.qartod": ("qartod", "flag_report"),
+        "ctdkit.qc.argo": ("argo_qc",),
+        "ctdkit.qc.chain": ("chain_qc",),
         "ctdkit.qc.dataset": (
             "despike",
             "wild_edit",

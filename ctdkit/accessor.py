@@ -107,8 +107,14 @@ class CtdAccessor:
 
         return qc_summary(self._ds, variable)
 
+    def prepare(self, **kwargs: Any) -> xr.Dataset:
+        """Raw-cast preparation (flags only); see :func:`ctdkit.prepare`."""
+        from ctdkit.qc.prepare import prepare
+
+        return prepare(self._ds, **kwargs)
+
     # -- gradients and thermocline -------------------------------------------------------
-    def gradient(self, method: str = "diff", **kwargs: Any) -> xr.Dataset:
+    def gradient(self, method: str = "auto", **kwargs: Any) -> xr.Dataset:
         """Vertical gradient −dT/dz; see :func:`ctdkit.vertical_gradient`."""
         from ctdkit.gradient.dataset import vertical_gradient
 

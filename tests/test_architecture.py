@@ -28,6 +28,7 @@ KERNELS = [
     "sensors/slopes",
     "sensors/spacing",
     "qc/kernels",
+    "qc/rules",
     "gradient/kernels",
     "thermocline/__init__",
     "thermocline/rows",
@@ -100,11 +101,8 @@ PRIVATE_ALLOWED = {
     # owned by helper "esc": esc._kernel <- _numba._numba (public now: ctdkit._numba.import_numba)
     ("ctdkit.esc._kernel", "ctdkit._numba._numba"),
 }
-#: Cycles between top-level parts of ctdkit still present in other helpers' files (sorted
-#: member tuples).  Owned by helper "qc": ``qc.dataset.apply_flags`` imports ARGO_GOOD_FLAGS
-#: from ``ctdkit.io.netcdf``; its home is ``ctdkit.variables`` now (io.netcdf re-exports it),
-#: so switching that import removes the cycle qc -> io -> processing -> qc.
-CYCLES_ALLOWED = {("gradient", "io", "processing", "qc")}
+#: Cycles between top-level parts of ctdkit that are tolerated (sorted member tuples): none.
+CYCLES_ALLOWED: set[tuple[str, ...]] = set()
 
 
 def _module_name(path: Path) -> str:

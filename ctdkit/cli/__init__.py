@@ -36,9 +36,15 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
         "ctdkit.cli.convert",
         "convert a cast file to CF netCDF (lossless round trip with ctdkit.read)",
     ),
+    "prepare": (
+        "ctdkit.cli.prepare",
+        "flag in-air samples, pressure glitches, the surface soak, loops and the up leg "
+        "of a raw cast (SBE Loop Edit); write the flagged Dataset",
+    ),
     "qc": (
         "ctdkit.cli.qc",
-        "flag spikes (thesis rule, Wild Edit or median/MAD) and count flags per reason",
+        "flag suspect samples (QARTOD, Argo, chain, thesis rule, Wild Edit, median/MAD) "
+        "and count flags per reason",
     ),
     "gradient": (
         "ctdkit.cli.gradient",

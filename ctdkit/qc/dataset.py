@@ -11,6 +11,7 @@ cast or on a stack of casts (``cast`` dimension first).
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import Any
 
@@ -18,7 +19,7 @@ import numpy as np
 import xarray as xr
 
 from ctdkit._validation import check_choice
-from ctdkit.exceptions import ProfileSchemaError
+from ctdkit.exceptions import ProfileSchemaError, ThresholdWarning
 from ctdkit.profile import add_history, profile_arrays
 from ctdkit.qc import kernels as _qc
 
@@ -92,6 +93,13 @@ def despike(
         A copy with the flag variable (bits ``missing``, ``temperature_jump``,
         ``depth_jump``, ``gradient``) and a ``history`` line with the counts.
 
+    Warns
+    -----
+    ThresholdWarning
+        When more than 20 % of the samples (of a cast of at least 20) are
+        flagged: the rule, made for 1 Hz vehicle data, is flagging the
+        thermocline.  The flags are unchanged.
+
     Examples
     --------
     >>> import numpy as np, ctdkit
@@ -115,7 +123,31 @@ def despike(
         engine=engine,
     )
     call = f"despike(max_dt={max_dt}, max_dz={max_dz}, max_dtdz={max_dtdz}, max_run={max_run})"
+    warn_if_flags_most(result, ds, DESPIKE_WARN_FRACTION)
     return _store_flags(ds, variable, dims, result, call)
+
+
+#: Share of a cast above which :func:`despike` warns that the thesis rule is misapplied.
+DESPIKE_WARN_FRACTION = 0.2
+
+
+def warn_if_flags_most(result: _qc.QCResult, ds: xr.Dataset, fraction: float) -> None:
+    """Warn (:class:`~ctdkit.exceptions.ThresholdWarning`) when despike flags > ``fraction``.
+
+    The 2 °C/m rule of §4.2.1 was made for 1 Hz samples of a vehicle crossing
+    the thermocline slowly; on a lake or a binned cast it flags the thermocline
+    itself.  The flags are kept as they are: only a warning says so.
+    """
+    tested = max(1, result.n_samples)
+    share = result.n_flagged / tested
+    if share > fraction and tested >= 20:  # a handful of samples is no cast to judge
+        warnings.warn(
+            f"{ds.attrs.get('source_file', 'profile')}: despike flagged {result.n_flagged} of "
+            f"{tested} samples ({100 * share:.0f} %): the 2 °C/m rule flags the thermocline of "
+            "this cast: it was made for 1 Hz vehicle data; see method='qartod'",
+            ThresholdWarning,
+            stacklevel=3,
+        )
 
 
 def wild_edit(
@@ -278,9 +310,14 @@ def qc_summary(ds: xr.Dataset, variable: str = "temperature") -> dict[str, Any]:
 def apply_flags(ds: xr.Dataset, variable: str = "temperature") -> xr.Dataset:
     """``ds`` with ``variable`` NaN where a QC flag says the sample is bad.
 
-    Two kinds of flags are honoured: ctdkit's own (:func:`clean` with the flag
-    variable of :func:`despike`, :func:`wild_edit`, :func:`median_mad`) and
-    Argo's (``<variable>_qc`` and ``pressure_qc`` kept by
+    Four kinds of flags are honoured: ctdkit's own bitmask (:func:`clean` with
+    the flag variable of :func:`despike`, :func:`wild_edit`, :func:`median_mad`,
+    :func:`stuck_value`); the ``prepare_flag`` of :func:`ctdkit.prepare` (every
+    bit: in air, glitches, soak, loops, the up leg — there the depth is masked
+    too, so a glitch cannot stretch a bin grid); the QARTOD-scale aggregates
+    ``<variable>_qartod_flag``, ``<variable>_argo_flag`` and
+    ``<variable>_chain_flag`` (3 suspect and 4 fail are left out); and Argo's
+    own (``<variable>_qc`` and ``pressure_qc`` kept by
     ``read_netcdf(qc='keep')``: only flags in
     :data:`ctdkit.io.netcdf.ARGO_GOOD_FLAGS` are used).  Without flags ``ds``
     is returned as is.  Used by :func:`vertical_gradient` and
@@ -294,7 +331,8 @@ def apply_flags(ds: xr.Dataset, variable: str = "temperature") -> xr.Dataset:
     >>> apply_flags(ds)["temperature"].values
     array([20., nan])
     """
-    from ctdkit.io.netcdf import ARGO_GOOD_FLAGS
+    from ctdkit.qc.rules import FLAG_SCHEMES, PREPARE_FLAG, scheme_flag_name
+    from ctdkit.variables import ARGO_GOOD_FLAGS
 
     if flag_name(variable) in ds.variables:
         ds = clean(ds, variable)
@@ -303,6 +341,15 @@ def apply_flags(ds: xr.Dataset, variable: str = "temperature") -> xr.Dataset:
         if name in ds.variables and "Argo" in str(ds[name].attrs.get("conventions", "")):
             ok = ds[name].isin(ARGO_GOOD_FLAGS)
             good = ok if good is None else good & ok
+    for scheme in FLAG_SCHEMES:
+        name = scheme_flag_name(variable, scheme)
+        if name in ds.variables:
+            ok = ~ds[name].isin([3, 4])
+            good = ok if good is None else good & ok
+    if PREPARE_FLAG in ds.variables:
+        used = ds[PREPARE_FLAG] == 0
+        ds = ds.assign(depth=ds["depth"].where(used))
+        good = used if good is None else good & used
     if good is None:
         return ds
     out = ds.copy()
