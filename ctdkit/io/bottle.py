@@ -189,10 +189,10 @@ def _to_cast(h, names, avg, sdev, bottles, stamps, path, variables, latitude) ->
             f"{path}: a .btl needs a temperature and a depth or pressure column; "
             f"columns found: {names}"
         )
-    time = None
+    time: np.ndarray | None = None
     if len(stamps) == len(avg):
-        time = pd.to_datetime(pd.Series(stamps), format="%b %d %Y %H:%M:%S", errors="coerce")
-        time = time.to_numpy(dtype="datetime64[ns]")
+        parsed = pd.to_datetime(pd.Series(stamps), format="%b %d %Y %H:%M:%S", errors="coerce")
+        time = parsed.to_numpy(dtype="datetime64[ns]")
     ds = finish_cast(
         core,
         extra=extra,

@@ -268,7 +268,7 @@ def columns_to_cast(
     if order is not None:
         core = {k: v[order] for k, v in core.items()}
         extra = {k: v[order] for k, v in extra.items()}
-        time = time[order]
+        time = time[order] if time is not None else None
     attrs_core = {
         k: {**dict((var_attrs or {}).get(mapping[k], {})), "source_name": mapping[k]} for k in core
     }
@@ -507,8 +507,8 @@ def day_first(values: Any, column: str, path: PathLike) -> bool | None:
         return True
     if re.search(r"mm[/.\-]dd", name):
         return False
-    found = [_NUMERIC_DATE.match(str(v)) for v in np.asarray(values)[:2000]]
-    found = [m for m in found if m]
+    matches = (_NUMERIC_DATE.match(str(v)) for v in np.asarray(values)[:2000])
+    found = [m for m in matches if m is not None]
     if not found:
         return None
     if any(int(m.group(1)) > 12 for m in found):

@@ -498,8 +498,8 @@ def _sbe37_upload(
     """
     head = "\n".join(lines[: h.end_line]).lower()
     data = [(k + 1, line) for k, line in enumerate(lines) if k >= h.end_line and line.strip()]
-    rows = [(k, _SBE37_LINE.match(line)) for k, line in data]
-    rows = [(k, m) for k, m in rows if m]
+    matched = ((k, _SBE37_LINE.match(line)) for k, line in data)
+    rows = [(k, m) for k, m in matched if m is not None]
     if "sbe37" not in head.replace("-", "").replace(" ", "") or not rows:
         return None
     names = [("t090C", "Temperature [ITS-90, deg C]"), ("c0S/m", "Conductivity [S/m]")]
@@ -544,22 +544,22 @@ def _to_cast(
             lookup.setdefault(key.lower(), c)
     forced: dict[int, str] = {}
     for canonical, column in (variables or {}).items():
-        c = lookup.get(column) or lookup.get(str(column).lower())
-        if c is None:
+        hit = lookup.get(column) or lookup.get(str(column).lower())
+        if hit is None:
             raise FileFormatError(
                 f"{path}: variables={{{canonical!r}: {column!r}}}: no channel {column!r}; "
                 f"channels found: {names_all}"
             )
-        forced[c.column] = canonical
+        forced[hit.column] = canonical
     assigned: dict[int, str] = dict(forced)
     taken = set(forced.values())
     for c in channels:
         if c.column in assigned or c.kind is None:
             continue
-        name = f"{c.kind}_2" if c.secondary else c.kind
-        if name not in taken:
-            assigned[c.column] = name
-            taken.add(name)
+        want = f"{c.kind}_2" if c.secondary else c.kind
+        if want not in taken:
+            assigned[c.column] = want
+            taken.add(want)
     history: list[str] = []
     data: dict[str, np.ndarray] = {}
     var_attrs: dict[str, dict[str, Any]] = {}
@@ -572,7 +572,7 @@ def _to_cast(
                 history.append(c.note)
         if name is None:
             name = unique_name(sanitize_name(c.short), set(data) | taken)
-        attrs = {"sbe_name": c.short, "sbe_long_name": c.long}
+        attrs: dict[str, Any] = {"sbe_name": c.short, "sbe_long_name": c.long}
         if c.unit:
             attrs["sbe_units"] = c.unit
         if c.note and name.split("_")[0] == c.kind:

@@ -156,7 +156,7 @@ def read_slocum(
             f"{p}: no sci_water_temp records in {', '.join(f.name for f in files)}; "
             "expected a Slocum segment with a science CTD"
         )
-    gps = [core.pop(k, None) for k in ("_gps_t", "_lat", "_lon")]
+    gps = [core.pop(k, np.empty(0)) for k in ("_gps_t", "_lat", "_lon")]
     bad = (time < _EPOCH_GUARD) | zero_records(core)
     for k in core:
         core[k] = np.where(bad, np.nan, core[k])
@@ -165,7 +165,7 @@ def read_slocum(
     }
     var_attrs = {"record_qc": dict(RECORD_QC_ATTRS)}
     lat0 = lon0 = None
-    if gps[0] is not None and gps[0].size:
+    if gps[0].size:
         gt, glat, glon = gps
         extra["gps_latitude"] = np.interp(time, gt, glat, left=np.nan, right=np.nan)
         extra["gps_longitude"] = np.interp(time, gt, glon, left=np.nan, right=np.nan)
