@@ -346,3 +346,14 @@ def test_cnv_without_bad_flag_line_masks_the_seasoft_default(tmp_path):
     )
     ds = _read(p, latitude=45.0)
     assert ds["temperature"].values[0] == 20.0048 and np.isnan(ds["temperature"].values[1])
+
+
+def test_cnv_empty_position_lines_are_absent_never_empty_text(tmp_path):
+    p = tmp_path / "nolat.cnv"
+    p.write_text(
+        "** Latitude:\n** Longitude: \n** Station: 5\n# name 0 = prDM: Pressure [db]\n"
+        "# name 1 = t090C: Temperature [ITS-90, deg C]\n*END*\n      1.000    20.0048\n"
+    )
+    ds = _read(p, latitude=45.0)
+    assert "longitude" not in ds.attrs and ds.attrs["latitude"] == 45.0
+    assert ds.attrs["station"] == "5" and "" not in ds.attrs.values()

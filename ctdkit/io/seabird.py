@@ -279,7 +279,10 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
                     h.longitude = (
                         h.longitude if h.longitude is not None else parse_lat_lon(v, "E", "W")
                     )
-                h.attrs.setdefault(k, v)
+                if k.startswith(("lat", "lon")):  # the number goes to latitude/longitude
+                    k = f"header_{k}"  # the text is kept apart: never latitude = ''
+                if v:
+                    h.attrs.setdefault(k, v)
             elif body:
                 user_positional.append(body)
         elif line.startswith("*"):
