@@ -17,6 +17,7 @@ FILES = [
     "zoo/btl/ecofoci_ctd001.btl",  # bottle file: names without long names
     "zoo/castaway/hyo2_11E101663_20120821_122817.csv",
     "zoo/argo/argopydata_D6901929_001D.nc",
+    "zoo/slocum/electa-2023-143-00-050.tbd",  # glider: legs, GPS track, record_qc
 ]
 
 
