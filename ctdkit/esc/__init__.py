@@ -5,7 +5,8 @@ Blocks (each its own module, wired in :mod:`ctdkit.esc.replay`):
 PD controller, exact ZOH), sensors (in the kernel: two sensors at ±dist),
 :mod:`~ctdkit.esc.controller` (the ESC loop, step by step),
 :mod:`~ctdkit.esc.mission` (fig. 3.5), :mod:`~ctdkit.esc.energy` (T100 power)
-and :mod:`~ctdkit.esc.metrics`.  The fast loop is :mod:`ctdkit.esc._kernel`.
+and :mod:`~ctdkit.esc.metrics`.  The closed loop (vehicle step, sensors, field
+sampling, energy) is :mod:`ctdkit.esc.plant`, compiled once.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from ctdkit.esc.environment import (
     field_from_profiles,
 )
 from ctdkit.esc.metrics import ESCMetrics
+from ctdkit.esc.plant import Plant
 from ctdkit.esc.replay import ReplayResult, batch_replay, field_from_dataset, make_field, replay
 from ctdkit.esc.sensors import sensor_gradient
 from ctdkit.esc.vehicle import VehicleModel, closed_loop_phase
@@ -32,6 +34,7 @@ __all__ = [
     "ESCMetrics",
     "Field",
     "Mission",
+    "Plant",
     "ReplayResult",
     "VehicleModel",
     "batch_replay",

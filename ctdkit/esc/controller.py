@@ -1,24 +1,19 @@
 """The step-by-step ESC controller a vehicle's own software can run (numpy only).
 
 One call of :meth:`ESCController.step` per gradient sample returns the depth
-reference.  It runs :func:`ctdkit.esc._kernel.esc_step`, the same update the
+reference.  It runs :func:`ctdkit.esc.plant.esc_step`, the same update the
 fast replay loop uses, so a replay and a vehicle running this object give the
 same numbers.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ctdkit._typing import ArrayLike, FloatArray
+from ctdkit._typing import ArrayLike
 from ctdkit._validation import as_float_array
-from ctdkit.esc import _kernel
-from ctdkit.esc._kernel import P, S
 from ctdkit.esc.config import ESCConfig
-from ctdkit.esc.energy import T100_MAX_THRUST, coefficient_vector
-from ctdkit.esc.vehicle import PLANT_A, VehicleModel
+from ctdkit.esc.plant import P, S, esc_step, parameter_vector
 
 __all__ = ["ESCController", "highpass_response", "parameter_vector"]
 
@@ -46,30 +41,6 @@ def highpass_response(omega: ArrayLike, omega_h: float) -> np.ndarray:
     """
     s = 1j * as_float_array(omega, "omega")
     return s / (s + float(omega_h))
-
-
-def parameter_vector(config: ESCConfig) -> FloatArray:
-    """Pack ``config`` (and the vehicle and energy models) into the kernel's vector."""
-    p = np.zeros(P.SIZE)
-    wh = config.cutoff
-    p[P.OMEGA], p[P.PHI], p[P.KZETA] = config.omega, config.phi, config.k_zeta
-    p[P.A1], p[P.A2], p[P.ZTOP], p[P.ZBOT] = config.a1, config.a2, config.z_top, config.z_bottom
-    p[P.HPDECAY] = math.exp(-wh * config.dt)
-    p[P.HPGAIN] = -math.expm1(-wh * config.dt) / wh
-    p[P.OMEGAH], p[P.DIST], p[P.DT] = wh, config.dist, config.dt
-    p[P.MAFFB] = 1.0 if config.maf_feedback else 0.0
-    vehicle = VehicleModel(config.kp, config.dt)
-    a_d, b_d = vehicle.discrete()
-    p[P.KP] = config.kp
-    p[P.AD00], p[P.AD01], p[P.AD10], p[P.AD11] = a_d.ravel()
-    p[P.BD0], p[P.BD1] = b_d
-    p[P.PA], p[P.K], p[P.NOISE] = PLANT_A, vehicle.k, config.noise
-    p[P.PWR : P.PWR + 8] = coefficient_vector()
-    p[P.NSHARE] = config.thrusters
-    p[P.INVSHARE] = 1.0 / config.thrusters
-    p[P.INVN] = 1.0 / config.maf_length
-    p[P.FMAX], p[P.FMAX + 1] = T100_MAX_THRUST
-    return p
 
 
 class ESCController:
@@ -108,7 +79,7 @@ class ESCController:
 
     def step(self, y: float, t: float) -> float:
         """Update with the gradient ``y`` [°C/m] measured at time ``t`` [s]; return Zref [m]."""
-        return float(_kernel.esc_step(self.state, self.buffer, float(y), float(t), self.params))
+        return float(esc_step(self.state, self.buffer, float(y), float(t), self.params))
 
     @property
     def z_hat(self) -> float:

@@ -17,11 +17,9 @@ import numpy as np
 import xarray as xr
 
 from ctdkit._typing import SeedLike
-from ctdkit._validation import check_choice, make_rng
+from ctdkit._validation import check_choice
 from ctdkit.analytic import AnalyticProfile
-from ctdkit.esc import _kernel
 from ctdkit.esc.config import MISSIONS, ESCConfig, Mission
-from ctdkit.esc.controller import ESCController
 from ctdkit.esc.environment import (
     Field,
     field_from_analytic,
@@ -37,7 +35,7 @@ from ctdkit.esc.mission import (
     profile_reference,
     transit_reference,
 )
-from ctdkit.esc.vehicle import VehicleModel
+from ctdkit.esc.plant import Plant
 
 __all__ = ["ReplayResult", "batch_replay", "field_from_dataset", "make_field", "replay"]
 
@@ -240,81 +238,6 @@ def make_field(
     )
 
 
-class _Runner:
-    """Runs phases of the closed loop through the kernel, writing one output buffer."""
-
-    def __init__(
-        self,
-        field: Field,
-        config: ESCConfig,
-        n_total: int,
-        stride: int,
-        start: float,
-        rng: SeedLike,
-        fast: bool,
-    ) -> None:
-        self.field, self.config, self.stride = field, config, stride
-        v = VehicleModel(config.kp, config.dt)
-        z0 = float(start)
-        self.vs = np.array([*v.initial_state(z0), z0])
-        self.ctrl = ESCController(config, z0)
-        self.out = np.empty((len(_SERIES) + 1, n_total // stride + 2))
-        self.acc = np.zeros(3)
-        self.k = 0
-        self.n_total = n_total
-        self.row = 0
-        self.rng = make_rng(rng) if config.noise > 0 else None
-        self.sim = (
-            _kernel.simulate if fast else getattr(_kernel.simulate, "py_func", _kernel.simulate)
-        )
-        self._zt = np.ascontiguousarray(field.z_true, dtype=np.float64)
-        self._empty = np.zeros(0)
-        self._sensors = config.sensor_weights()
-
-    @property
-    def remaining(self) -> int:
-        return self.n_total - self.k
-
-    def run(self, n: int, ref: np.ndarray | None, code: int) -> tuple[int, int]:
-        n = int(min(n, self.remaining))
-        if n <= 0:
-            return self.row, self.row
-        # keep the stride phase global: first sample of this phase index k
-        first = (-self.k) % self.stride
-        noise = self._empty
-        if self.rng is not None:
-            noise = self.rng.normal(0.0, self.config.noise, self.config.n_sensors * n)
-        f = self.field
-        rows = self.sim(
-            n,
-            self.k * self.config.dt,
-            self._empty if ref is None else ref[:n],
-            float(code),
-            self.vs,
-            self.ctrl.state,
-            self.ctrl.buffer,
-            self.ctrl.params,
-            f.z0,
-            f.dz,
-            f.temperature,
-            f.times,
-            self._zt,
-            noise,
-            self.stride,
-            self.out[:, self.row :],
-            self.acc,
-            first,
-            self._sensors,
-        )
-        start = self.row
-        self.row += int(rows)
-        self.k += n
-        return start, self.row
-
-    def restart_esc(self, z_hat: float) -> None:
-        self.ctrl = ESCController(self.config, z_hat, t_start=self.k * self.config.dt)
-
-
 def replay(
     source: Any,
     config: ESCConfig | None = None,
@@ -377,7 +300,7 @@ def replay(
     return ReplayResult(series, _metrics(run, field, config, duration), profiles, field, config)
 
 
-def _metrics(run: _Runner, field: Field, config: ESCConfig, duration: float) -> ESCMetrics:
+def _metrics(run: Plant, field: Field, config: ESCConfig, duration: float) -> ESCMetrics:
     out = run.out[:, : run.row]
     zt, gt = field.truth(out[0])
     return compute_metrics(
@@ -389,8 +312,8 @@ def _metrics(run: _Runner, field: Field, config: ESCConfig, duration: float) -> 
         gt,
         out[8] == STATE_CODES["esc"],
         period=config.period,
-        crossings=int(run.acc[1]),
-        energy=float(run.acc[0]),
+        crossings=run.crossings,
+        energy=run.energy,
         duration=float(duration),
     )
 
@@ -404,7 +327,7 @@ def _run_mission(
     rng: SeedLike,
     record_dt: float,
     fast: bool,
-) -> tuple[_Runner, xr.Dataset | None]:
+) -> tuple[Plant, xr.Dataset | None]:
     """Run the mission phases of fig. 3.5 through the kernel."""
     check_choice(mission, "mission", MISSIONS)
     if not duration > 0:
@@ -419,7 +342,7 @@ def _run_mission(
     else:
         z_start = config.z_top
     z_start = float(np.clip(z_start, config.z_top, config.z_bottom))
-    run = _Runner(field, config, n_total, stride, z_start, rng, fast)
+    run = Plant(field, config, n_total, z_start, rng=rng, stride=stride, fast=fast)
     profiles = None
     if mission != "esc":
         ref = profile_reference(z_start, config.z_top, config.z_bottom, config.profile_speed, dt)

@@ -2,15 +2,17 @@
 
 Two sensors at ``z ∓ dist`` around the centre of mass give (thesis §6.8)
 ``y = −(T2 − T1)/(Z2 − Z1)``, positive in a thermocline; with more sensors
-(``ESCConfig.n_sensors``) the least-squares slope.  The replay kernel evaluates
-the same expressions at every step (inlined for speed); this function is the
-reference implementation.
+(``ESCConfig.n_sensors``) the least-squares slope, whose weights are
+:func:`ctdkit.slopes.slope_weights` (the one home of the least-squares sensor
+slope).  The compiled closed loop applies the same weights at every step
+(:func:`ctdkit.esc.plant.measured_gradient`); this is the array version.
 """
 
 from __future__ import annotations
 
 from ctdkit._typing import ArrayLike, FloatArray, SeedLike
 from ctdkit._validation import as_float_array, make_rng
+from ctdkit.slopes import slope_weights
 
 __all__ = ["sensor_gradient"]
 
@@ -54,6 +56,4 @@ def sensor_gradient(
         )
     if noise > 0:
         t = t + make_rng(rng).normal(0.0, noise, t.shape)
-    zc = dz - dz.mean()
-    slope = ((t - t.mean(axis=-1, keepdims=True)) * zc).sum(axis=-1) / (zc**2).sum()
-    return -slope
+    return -(t @ slope_weights(dz))

@@ -3,8 +3,8 @@
 Every tracker consumes the same sensor stream (time, depth, two-sensor
 gradient) one sample at a time and returns the next depth reference
 (:class:`~ctdkit.trackers.base.Tracker`).  The trackers themselves are numpy
-only; the closed loop (:func:`track`) and the comparison (:func:`compare`) use
-the ESC replay's vehicle and load on first use (they import numba).
+only; the closed loop (:func:`track`) and the comparison (:func:`compare_trackers`)
+use the ESC replay's plant (:class:`ctdkit.esc.Plant`) and load on first use (they import numba).
 """
 
 from __future__ import annotations
@@ -20,16 +20,20 @@ from ctdkit.trackers.yoyo import (
 #: Names loaded on first use, by module.
 _LAZY = {
     "ctdkit.trackers.simulate": (
+        "LOCK_TIME",
         "ROW_KEYS",
+        "SAMPLE_DT",
         "ThesisESC",
         "TrackMetrics",
         "TrackResult",
+        "first_lock",
         "track",
     ),
     "ctdkit.trackers.comparison": (
         "Comparison",
         "compare",
         "compare_suite",
+        "compare_trackers",
         "default_start",
         "make_tracker",
         "suite_table",

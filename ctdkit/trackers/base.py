@@ -81,6 +81,35 @@ class Tracker:
     #: Mission limits [m] (the reference never leaves them).
     z_top: float = 0.0
     z_bottom: float = 30.0
+    #: True once :meth:`reset` has run (:meth:`step` refuses to run before).
+    is_reset: bool = False
+
+    def __init_subclass__(cls, **kwargs: object) -> None:
+        """Wrap each subclass's ``reset``/``step`` so that ``step`` before ``reset`` is an error."""
+        super().__init_subclass__(**kwargs)
+        import functools
+
+        if "reset" in cls.__dict__:
+            reset = cls.__dict__["reset"]
+
+            @functools.wraps(reset)
+            def checked_reset(self: Tracker, t: float, z: float) -> None:
+                reset(self, t, z)
+                self.is_reset = True
+
+            cls.reset = checked_reset  # type: ignore[method-assign]
+        if "step" in cls.__dict__:
+            step = cls.__dict__["step"]
+
+            @functools.wraps(step)
+            def checked_step(self: Tracker, t: float, z: float, y: float) -> float:
+                if not self.is_reset:
+                    raise RuntimeError(
+                        f"{type(self).__name__}.step() before reset(): call reset(t, z) first"
+                    )
+                return step(self, t, z, y)
+
+            cls.step = checked_step  # type: ignore[method-assign]
 
     def reset(self, t: float, z: float) -> None:
         """Start a run at time ``t`` [s] with the vehicle at depth ``z`` [m]."""

@@ -1,7 +1,8 @@
 r"""Run several trackers on the same field and tabulate the comparison metrics.
 
-:func:`compare` runs each named tracker (:data:`TRACKERS`) through
-:func:`ctdkit.trackers.track` on one field, from the same start depth, with
+:func:`compare_trackers` (formerly :func:`compare`, still an alias) runs each
+named tracker (:data:`TRACKERS`) through :func:`ctdkit.trackers.track` on one
+field, from the same start depth, with
 the same vehicle, sensors and energy model; :func:`compare_suite` does it for
 every built-in profile (the time-varying field included) and any extra
 sources, and :func:`suite_table` / :func:`to_markdown` turn the rows into a
@@ -34,6 +35,7 @@ __all__ = [
     "Comparison",
     "compare",
     "compare_suite",
+    "compare_trackers",
     "default_start",
     "make_tracker",
     "suite_table",
@@ -107,7 +109,7 @@ class Comparison:
         return [r.metrics.row() for r in self.results.values()]
 
 
-def compare(
+def compare_trackers(
     source: Any,
     trackers: Sequence[str] = TRACKERS,
     config: ESCConfig | None = None,
@@ -148,7 +150,7 @@ def compare(
 
     Examples
     --------
-    >>> c = compare("gaussian", ["esc", "esc-newton"], ESCConfig(dt=0.01), duration=300)
+    >>> c = compare_trackers("gaussian", ["esc", "esc-newton"], ESCConfig(dt=0.01), duration=300)
     >>> [row["tracker"] for row in c.rows()]
     ['esc', 'esc-newton']
     """
@@ -167,6 +169,10 @@ def compare(
         trk = make_tracker(name, config, **dict(options.get(name, {})))
         results[name] = track(field, trk, config, duration=duration, start_depth=z0, rng=rng)
     return Comparison(results, z0)
+
+
+#: The former name of :func:`compare_trackers` (kept working).
+compare = compare_trackers
 
 
 def compare_suite(

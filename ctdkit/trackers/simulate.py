@@ -1,24 +1,24 @@
 r"""Closed-loop simulation of any tracker with the ESC replay's vehicle, sensors and energy.
 
-:func:`track` runs a :class:`~ctdkit.trackers.base.Tracker` through the same
-system as :func:`ctdkit.esc.replay`: the environment of
+:func:`track` runs a :class:`~ctdkit.trackers.base.Tracker` through the one
+closed loop of ctdkit, :class:`ctdkit.esc.Plant`: the environment of
 :func:`ctdkit.esc.make_field`, the sensors of ``ESCConfig.sensor_weights`` (two
 at ±``dist`` from the centre of mass: y = −(T2 − T1)/(Z2 − Z1); optional
-Gaussian noise on each), the exact ZOH closed loop
-of G(s) = 0.086/(s(s + 0.1029)) with the PD controller (the matrices of
-:func:`ctdkit.esc.controller.parameter_vector`), the T100 power model
+Gaussian noise on each), the exact ZOH closed loop of
+G(s) = 0.086/(s(s + 0.1029)) with the PD controller, the T100 power model
 :func:`ctdkit.esc.power` and the convergence metrics of
-:func:`ctdkit.esc.metrics.compute_metrics`.  The only difference is that the
-depth reference comes from the tracker's :meth:`~Tracker.step`, called once
-per step Δt in Python (the ESC replay's compiled kernel has its ESC update
-built in); with :class:`ThesisESC` the result equals ``ctdkit.esc.replay``
-with ``mission='esc'``.
+:func:`ctdkit.esc.metrics.compute_metrics`.  The depth reference comes from
+the tracker's :meth:`~Tracker.step`, called every ``sample_dt`` (0.1 s; the
+compiled plant runs at Δt in between, the reference ramped linearly); with
+:class:`ThesisESC` the compiled ESC update runs at every Δt and the result
+equals ``ctdkit.esc.replay`` with ``mission='esc'``.
 
 Metrics (:class:`TrackMetrics`) use each tracker's own estimate of the depth
 of the maximum gradient (Ẑ_MAF for the thesis ESC, Ẑ for :class:`NewtonESC`,
 the depth of the last binned-gradient peak for the yo-yo trackers) for the
-convergence time and RMS error, and the vehicle depth for
-``fraction_within_1m`` and the crossings.
+convergence time, the first lock and the RMS error, and the vehicle depth for
+``fraction_within_1m`` and the crossings; on a time-varying field every error
+is taken against the moving truth (the max-gradient depth at that time).
 """
 
 from __future__ import annotations
@@ -31,14 +31,29 @@ import numpy as np
 import xarray as xr
 
 from ctdkit._typing import SeedLike
-from ctdkit._validation import make_rng
-from ctdkit.esc import ESCConfig, ESCController, make_field, power
-from ctdkit.esc._kernel import P, _interp
-from ctdkit.esc.controller import parameter_vector
+from ctdkit.esc import ESCConfig, ESCController, Field, make_field
 from ctdkit.esc.metrics import compute_metrics
+from ctdkit.esc.mission import STATE_CODES
+from ctdkit.esc.plant import Y_NEXT, Plant
 from ctdkit.trackers.base import Tracker
 
-__all__ = ["ROW_KEYS", "ThesisESC", "TrackMetrics", "TrackResult", "track"]
+__all__ = [
+    "LOCK_TIME",
+    "ROW_KEYS",
+    "SAMPLE_DT",
+    "ThesisESC",
+    "TrackMetrics",
+    "TrackResult",
+    "first_lock",
+    "track",
+]
+
+#: Default interval between two calls of a tracker's ``step`` [s] (10 Hz sensors).
+SAMPLE_DT = 0.1
+#: A tracker has *locked* once its estimate stayed within 1 m of the true
+#: max-gradient depth for this long [s] (one thesis perturbation period).
+LOCK_TIME = 30.0
+ESC_CODE = STATE_CODES["esc"]
 
 #: Keys of one comparison row (``ctdkit compare --json``), in order.
 ROW_KEYS = (
@@ -49,6 +64,7 @@ ROW_KEYS = (
     "crossings",
     "energy_J",
     "energy_per_crossing_J",
+    "t_first_lock_s",
 )
 
 
@@ -64,7 +80,10 @@ class ThesisESC(Tracker):
     Notes
     -----
     Starts tracking at once (mission ``'esc'``) with Ẑ at the start depth;
-    :attr:`estimate` is Ẑ_MAF.
+    :attr:`estimate` is Ẑ_MAF.  :func:`track` runs it through the compiled
+    ESC update of :class:`ctdkit.esc.Plant` (the numbers of
+    :func:`ctdkit.esc.replay`); :meth:`step` is the same update, one sample
+    at a time, for a vehicle's own loop.
 
     Examples
     --------
@@ -103,10 +122,12 @@ class TrackMetrics:
         First time after which the tracker's estimate stays within 0.5 m of
         the true max-gradient depth to the end [s] (None: never).
     fraction_within_1m : float or None
-        Fraction of the time after convergence the *vehicle* spent within 1 m
-        of the true max-gradient depth (None: never converged).
+        Fraction of the time after the first lock (``t_first_lock_s``) the
+        *vehicle* spent within 1 m of the true max-gradient depth (None: never
+        locked).
     rms_error_m : float
-        RMS of the estimate's error over the time it has an estimate [m].
+        RMS of the estimate's error over the time it has an estimate [m]
+        (against the moving truth on a time-varying field).
     crossings : int
         Crossings of the true max-gradient depth by the vehicle.
     energy_J : float
@@ -119,6 +140,10 @@ class TrackMetrics:
         The estimate at the end [m].
     duration_s : float
         Simulated time [s].
+    t_first_lock_s : float or None
+        Time of the first lock [s]: the start of the first stretch of
+        :data:`LOCK_TIME` (30 s) during which the estimate stayed within 1 m of
+        the true max-gradient depth (None: never).
     """
 
     tracker: str
@@ -131,6 +156,7 @@ class TrackMetrics:
     steady_state_error_m: float
     estimate_final: float
     duration_s: float
+    t_first_lock_s: float | None = None
 
     def row(self) -> dict[str, Any]:
         """The comparison row: exactly the keys :data:`ROW_KEYS`."""
@@ -149,10 +175,13 @@ class TrackResult:
         ``y``, ``max_gradient_true`` [°C/m], ``F`` [N], ``P`` [W].
     metrics : TrackMetrics
         Summary.
+    field : Field or None
+        The environment the tracker ran in.
     """
 
     series: xr.Dataset
     metrics: TrackMetrics
+    field: Field | None = None
 
 
 def track(
@@ -166,6 +195,7 @@ def track(
     time_varying: bool = False,
     rng: SeedLike = None,
     record_dt: float = 0.1,
+    sample_dt: float = SAMPLE_DT,
 ) -> TrackResult:
     """Run ``tracker`` in closed loop with the ESC replay's vehicle, sensors and field.
 
@@ -188,6 +218,13 @@ def track(
         Seed of the sensor noise.
     record_dt : float, default 0.1
         Interval of the stored series [s].
+    sample_dt : float, default 0.1
+        Interval between two calls of the tracker's :meth:`~Tracker.step` [s]
+        (the sensor rate; at least ``config.dt``).  Between calls the compiled
+        plant (:class:`ctdkit.esc.Plant`) runs at ``config.dt`` with the
+        reference ramped linearly to the tracker's new reference.  The thesis
+        ESC (:class:`ThesisESC`) runs its compiled update at every step
+        ``config.dt`` instead, exactly as :func:`ctdkit.esc.replay`.
 
     Returns
     -------
@@ -206,72 +243,117 @@ def track(
         raise ValueError(f"duration must be > 0 [s]; found {duration!r}")
     if start_depth is not None and not math.isfinite(float(start_depth)):
         raise ValueError(f"start_depth must be a finite depth [m]; found {start_depth!r}")
+    if not (math.isfinite(sample_dt) and sample_dt > 0):
+        raise ValueError(f"sample_dt must be > 0 [s]; found {sample_dt!r}")
     field = make_field(source, config, duration=duration, leg=leg, time_varying=time_varying)
     dt = config.dt
     n = int(round(duration / dt))
-    p = parameter_vector(config)
-    a00, a01, a10, a11, b0, b1 = (p[i] for i in (P.AD00, P.AD01, P.AD10, P.AD11, P.BD0, P.BD1))
-    kp, gain = p[P.KP], p[P.PA] - p[P.K]
-    offsets, weights = config.sensor_weights()
-    pairs = tuple(zip(offsets.tolist(), weights.tolist(), strict=True))
+    stride = max(1, int(round(record_dt / dt)))
     z0 = config.z_top if start_depth is None else float(start_depth)
     z0 = float(np.clip(z0, config.z_top, config.z_bottom))
-    n_s = len(pairs)
-    noise = make_rng(rng).normal(0.0, config.noise, (n, n_s)) if config.noise > 0 else None
-    fz0, inv_dz, table, times = field.z0, 1.0 / field.dz, field.temperature, field.times
-    zs, refs, ys, est, forces = (np.empty(n) for _ in range(5))
-    z, m, r_prev = z0, gain * z0, z0
     tracker.reset(0.0, z0)
-    for k in range(n):
-        t = k * dt
-        y = 0.0
-        for i, (o, w) in enumerate(pairs):
-            temp = _interp(z + o, t, fz0, inv_dz, table, times)
-            if noise is not None:
-                temp += noise[k, i]
-            y -= w * temp
-        r = tracker.step(t, z, y)
-        r = min(max(r, config.z_top), config.z_bottom)
-        zs[k], refs[k], ys[k], est[k] = z, r, y, tracker.estimate
-        forces[k] = kp * (gain * r - m) + kp * (r - r_prev) / dt
-        z, m, r_prev = a00 * z + a01 * m + b0 * r, a10 * z + a11 * m + b1 * r, r
-    time = np.arange(n) * dt
+    if isinstance(tracker, ThesisESC):  # the compiled ESC update, as in replay(mission="esc")
+        esc = tracker.config
+        run_cfg = esc.replace(
+            **{
+                k: getattr(config, k)
+                for k in ("k_pid", "dist", "noise", "thrusters", "n_sensors", "dt")
+            }
+        )
+        plant = Plant(field, run_cfg, n, z0, rng=rng, stride=stride)
+        plant.run(n, None, ESC_CODE)
+        out = plant.out[:, : plant.row]
+        est = out[4].copy()
+        tracker.controller = plant.ctrl
+        tracker.estimate = plant.ctrl.z_hat_maf
+    else:
+        plant = Plant(field, config, n, z0, rng=rng, stride=stride)
+        h = max(1, int(round(sample_dt / dt)))
+        n_samples = -(-n // h)
+        noise = plant.noise(n_samples)
+        t_s, est_s = np.empty(n_samples), np.empty(n_samples)
+        top, bottom = config.z_top, config.z_bottom
+        acc, vs, step, follow = plant.acc, plant.vs, tracker.step, plant.follow
+        for i in range(n_samples):
+            t = i * h * dt
+            r = step(t, float(vs[0]), float(acc[Y_NEXT] + noise[i]))
+            t_s[i], est_s[i] = t, tracker.estimate
+            follow(min(max(r, top), bottom), h)
+        out = plant.out[:, : plant.row]
+        est = est_s[np.searchsorted(t_s, out[0] + 1e-9 * dt, side="right") - 1]
+    time = out[0].copy()
     z_true, g_true = field.truth(time)
-    pw = power(forces, thrusters=config.thrusters)
-    metrics = _metrics(tracker.name, time, zs, est, ys, z_true, g_true, pw, config, duration)
-    stride = max(1, int(round(record_dt / dt)))
-    sl = slice(None, None, stride)
+    metrics = _metrics(
+        tracker.name,
+        time,
+        out[1],
+        est,
+        out[5],
+        z_true,
+        g_true,
+        plant.crossings,
+        plant.energy,
+        config,
+        duration,
+    )
     series = xr.Dataset(
         {
-            "z": ("time", zs[sl], {"units": "m", "long_name": "Depth of the centre of mass"}),
-            "zref": ("time", refs[sl], {"units": "m", "long_name": "Depth reference"}),
+            "z": (
+                "time",
+                out[1].copy(),
+                {"units": "m", "long_name": "Depth of the centre of mass"},
+            ),
+            "zref": ("time", out[2].copy(), {"units": "m", "long_name": "Depth reference"}),
             "estimate": (
                 "time",
-                est[sl],
+                est,
                 {"units": "m", "long_name": "Tracker's estimate of the max-gradient depth"},
             ),
             "y": (
                 "time",
-                ys[sl],
+                out[5].copy(),
                 {"units": "degree_Celsius m-1", "long_name": "Measured gradient"},
             ),
-            "F": ("time", forces[sl], {"units": "N", "long_name": "Thrust force (down +)"}),
-            "P": ("time", pw[sl], {"units": "W", "long_name": "Thruster power"}),
-            "z_true": ("time", z_true[sl], {"units": "m", "long_name": "True max-gradient depth"}),
+            "F": ("time", out[6].copy(), {"units": "N", "long_name": "Thrust force (down +)"}),
+            "P": ("time", out[7].copy(), {"units": "W", "long_name": "Thruster power"}),
+            "z_true": ("time", z_true, {"units": "m", "long_name": "True max-gradient depth"}),
             "max_gradient_true": (
                 "time",
-                g_true[sl],
+                g_true,
                 {"units": "degree_Celsius m-1", "long_name": "True maximum gradient"},
             ),
         },
-        coords={"time": ("time", time[sl], {"units": "s"})},
+        coords={"time": ("time", time, {"units": "s"})},
         attrs={
             "title": f"ctdkit tracker '{tracker.name}'",
             "tracker": tracker.name,
             "field": field.name,
         },
     )
-    return TrackResult(series, metrics)
+    return TrackResult(series, metrics, field)
+
+
+def first_lock(
+    time: np.ndarray, estimate: np.ndarray, z_true: np.ndarray, hold: float = LOCK_TIME
+) -> float | None:
+    """Start of the first stretch of ``hold`` [s] with abs(estimate − z_true) ≤ 1 m (None: never).
+
+    Examples
+    --------
+    >>> t = np.arange(0.0, 100.0)
+    >>> first_lock(t, np.where(t < 20, 5.0, 0.5), np.zeros_like(t))
+    20.0
+    """
+    ok = np.abs(np.asarray(estimate) - np.asarray(z_true)) <= 1.0
+    ok &= np.isfinite(estimate)
+    if not ok.any():
+        return None
+    d = np.diff(np.concatenate([[0], ok.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(d == 1), np.flatnonzero(d == -1) - 1
+    long = (time[ends] - time[starts] >= hold) | (ends == time.size - 1) & (
+        time[-1] - time[starts] >= min(hold, 0.5 * (time[-1] - time[0]))
+    )
+    return float(time[starts[long][0]]) if long.any() else None
 
 
 def _metrics(
@@ -282,13 +364,11 @@ def _metrics(
     y: np.ndarray,
     z_true: np.ndarray,
     g_true: np.ndarray,
-    pw: np.ndarray,
+    crossings: int,
+    energy: float,
     config: ESCConfig,
     duration: float,
 ) -> TrackMetrics:
-    side = z > z_true
-    crossings = int(np.count_nonzero(side[1:] != side[:-1]))
-    energy = float(np.sum(pw) * config.dt)
     have = np.isfinite(est)
     filled = np.where(have, est, np.inf)  # no estimate yet counts as not converged
     base = compute_metrics(
@@ -304,25 +384,26 @@ def _metrics(
         energy=energy,
         duration=duration,
     )
-    t_conv = base.t_converge_s
     if have.any():
         err = est[have] - z_true[have]
         rms = float(np.sqrt(np.mean(err**2)))
     else:
         rms = math.nan
+    lock = first_lock(time, est, z_true)
     within = None
-    if t_conv is not None:
-        after = time >= t_conv
+    if lock is not None:
+        after = time >= lock
         within = float(np.mean(np.abs(z[after] - z_true[after]) <= 1.0))
     return TrackMetrics(
         tracker=name,
-        t_converge_s=t_conv,
+        t_converge_s=base.t_converge_s,
         fraction_within_1m=within,
         rms_error_m=rms,
-        crossings=crossings,
-        energy_J=energy,
+        crossings=int(crossings),
+        energy_J=float(energy),
         energy_per_crossing_J=energy / crossings if crossings else None,
         steady_state_error_m=base.steady_state_error_m,
         estimate_final=float(est[-1]),
         duration_s=float(duration),
+        t_first_lock_s=lock,
     )
