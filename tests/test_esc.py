@@ -460,6 +460,13 @@ JSON_KEYS = [
     "crossings",
     "energy_J",
     "duration_s",
+    "converged",
+    "z_true_global",
+    "z_true_local",
+    "maximum_held",
+    "note",
+    "mission",
+    "config",
 ]
 
 
@@ -489,6 +496,14 @@ def test_cli_replay_profile(run_cli, tmp_path):
     assert list(out) == JSON_KEYS
     assert out["z_hat_maf_final"] == pytest.approx(15.0, abs=0.1)
     assert png.stat().st_size > 10_000 and nc.is_file()
+    # built-ins keep table 6.3 and the plain ESC mission; every default is in "config"
+    assert out["converged"] is True and out["note"] is None and out["mission"] == "esc"
+    assert (out["config"]["a1"], out["config"]["k_zeta"], out["config"]["z_bottom"]) == (
+        0.5,
+        10.0,
+        30.0,
+    )
+    assert out["z_true_global"] == out["z_true_local"] == pytest.approx(15.0, abs=0.01)
 
 
 @pytest.fixture
@@ -550,9 +565,12 @@ def test_cli_replay_mission_noise_default_bottom(cli, shared_data, tmp_path):
     status, _, err = cli(*args, "--mission", "profiles-then-esc")
     assert status == 0, err
     with xr.open_dataset(nc) as ds:
-        # --z-bottom defaults to the deepest binned depth of FILE
-        deepest = field_from_dataset(read(shared_data / "ctd/CTD_with_sigma_e00.cnv")).depth[-1]
-        assert ds.attrs["config_z_bottom"] == pytest.approx(deepest)
+        # --z-bottom defaults to the data's useful range (10 m below the deepest gradient of
+        # 20 % of the maximum: 140.25 m on this 200 m cast), not the deepest bin (198.25 m)
+        field = field_from_dataset(read(shared_data / "ctd/CTD_with_sigma_e00.cnv"))
+        assert ds.attrs["config_z_bottom"] == pytest.approx(140.25)
+        assert field.depth[-1] == pytest.approx(198.25)
+        assert ds.attrs["config_a1"] == 0.1 and ds.attrs["config_k_zeta"] == 3.0  # §7.3
         assert ds.attrs["config_noise"] == 0.005
         assert (ds["state"].values == STATE_CODES["profiling"]).any()
 

@@ -140,9 +140,13 @@ def esc_config(args: argparse.Namespace, *, z_bottom: float | None = None) -> An
 def recorded_field(ds: xr.Dataset, args: argparse.Namespace) -> tuple[Any, Any]:
     """A recorded cast as an ESC field (``--leg``, ``--time-varying``) and its ESCConfig.
 
-    ``--z-bottom`` defaults to the deepest binned depth of the cast.
+    The config is :func:`ctdkit.esc.recorded.recorded_config` (the thesis's
+    real-data gains, limits from the data's useful range); the options given
+    override it.
     """
     from ctdkit.esc import field_from_dataset
+    from ctdkit.esc.recorded import recorded_config
 
     field = field_from_dataset(ds, leg=args.leg, time_varying=args.time_varying)
-    return field, esc_config(args, z_bottom=float(field.depth[-1]))
+    changes = {f: getattr(args, f) for f in ESC_OPTIONS if getattr(args, f, None) is not None}
+    return field, recorded_config(field, **changes)

@@ -27,6 +27,13 @@ JSON_KEYS = (
     "crossings",
     "energy_J",
     "duration_s",
+    "converged",
+    "z_true_global",
+    "z_true_local",
+    "maximum_held",
+    "note",
+    "mission",
+    "config",
 )
 
 
@@ -45,12 +52,19 @@ def register(sub: Any) -> None:
         "binned) or a built-in --profile.",
     )
     add_input(p)
-    p.add_argument("--A1", dest="a1", type=float, help="demodulation amplitude (0.5)")
-    p.add_argument("--A2", dest="a2", type=float, help="perturbation amplitude [m] (1)")
-    p.add_argument("--K-zeta", dest="k_zeta", type=float, help="integrator gain (10)")
+    p.add_argument(
+        "--A1", dest="a1", type=float, help="demodulation amplitude (0.5; FILE: 0.1, §7.3)"
+    )
+    p.add_argument("--A2", dest="a2", type=float, help="perturbation amplitude [m] (1; FILE: 1.25)")
+    p.add_argument("--K-zeta", dest="k_zeta", type=float, help="integrator gain (10; FILE: 3)")
     p.add_argument("--omega", type=float, help="perturbation frequency [rad/s] (0.21)")
     p.add_argument("--phi", type=float, help="demodulation phase [rad] (0)")
-    p.add_argument("--duration", type=float, default=2500.0, metavar="S", help="time [s]")
+    p.add_argument(
+        "--duration",
+        type=float,
+        metavar="S",
+        help="time [s] (2500; FILE with the default mission: four profiles + 1500 s)",
+    )
     p.add_argument("--start-depth", type=float, metavar="M", help="start depth [m]")
     p.add_argument("--dt", type=float, metavar="S", help="step [s] (0.001)")
     p.add_argument("--z-top", type=float, metavar="M", help="upper limit [m] (0.675)")
@@ -58,16 +72,26 @@ def register(sub: Any) -> None:
         "--z-bottom",
         type=float,
         metavar="M",
-        help="lower limit [m] (default 30 for built-ins, the deepest binned depth of FILE)",
+        help="lower limit [m] (default 30 for built-ins; FILE: the data's useful range, "
+        "10 m below the deepest gradient of 20%% of the maximum, at least 30 m)",
     )
     p.add_argument("--noise", type=float, metavar="SIGMA", help="sensor noise [°C] (0)")
     p.add_argument("--seed", type=int, metavar="S", help="seed of the sensor noise")
-    p.add_argument("--mission", choices=MISSIONS, default="esc", help="mission logic (fig. 3.5)")
+    p.add_argument(
+        "--mission",
+        choices=MISSIONS,
+        help="mission logic (fig. 3.5; default esc, FILE: profiles-surface-esc starting the ESC "
+        "at the largest measured gradient)",
+    )
     p.add_argument("--leg", choices=("down", "up"), default="down", help="leg of FILE to use")
     p.add_argument(
         "--time-varying", action="store_true", help="use every leg/cast of FILE as T(z, t)"
     )
-    p.add_argument("--plot", metavar="PNG", help="save a figure like thesis fig. 6.31/7.2")
+    p.add_argument(
+        "--plot",
+        metavar="PNG",
+        help="save a figure like thesis fig. 6.31/7.2 (--time-varying: a T(z, t) section)",
+    )
     p.add_argument("--out", metavar="OUT.nc", help="write the time series to netCDF")
     add_common(p)
     p.set_defaults(func=run)
@@ -75,6 +99,8 @@ def register(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit replay``."""
+    import sys
+
     from ctdkit import datasets
     from ctdkit.esc import replay
 
@@ -84,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
         if not args.profile:
             raise ValueError("no input: give FILE or --profile NAME")
         source: Any = datasets.analytic(args.profile)
-        cfg = esc_config(args)  # built-ins: the thesis's z_bottom = 30 m unless --z-bottom
+        cfg = esc_config(args)  # built-ins: table 6.3 (z_bottom = 30 m unless --z-bottom)
     else:
         source, cfg = recorded_field(load_input(args), args)
     result = replay(
@@ -93,29 +119,44 @@ def run(args: argparse.Namespace) -> int:
         duration=args.duration,
         start_depth=args.start_depth,
         mission=args.mission,
+        time_varying=args.time_varying,
         rng=args.seed,
     )
-    metrics = result.metrics.to_dict()
+    summary = result.summary()
     if args.out:
         result.series.to_netcdf(args.out)
     if args.plot:
         from ctdkit.plot import plot_replay, save
 
         save(plot_replay(result), args.plot)
+    if summary["note"] is not None:
+        print(f"ctdkit replay: not converged: {summary['note']}", file=sys.stderr)
     if args.json:
-        emit_json({k: metrics[k] for k in JSON_KEYS})
+        emit_json({k: summary[k] for k in JSON_KEYS})
         return 0
+    m, c = summary, summary["config"]
+    start = "default" if args.start_depth is None else f"{args.start_depth:g} m"
     print(f"field:             {result.field.name}")
-    print(f"mission:           {args.mission}, {args.duration:g} s at dt = {cfg.dt:g} s")
-    print(f"z_hat / z_hat_MAF: {metrics['z_hat_final']:.3f} / {metrics['z_hat_maf_final']:.3f} m")
+    print(f"mission:           {result.mission}, {m['duration_s']:g} s at dt = {cfg.dt:g} s")
     print(
-        f"true max gradient: {metrics['max_gradient_true']:.4f} °C/m at {metrics['z_true']:.3f} m"
+        f"config:            A1 {c['a1']:g}, A2 {c['a2']:g} m, K_zeta {c['k_zeta']:g}, "
+        f"omega {c['omega']:g} rad/s, phi {c['phi']:g}, Kp {c['kp']:g}, "
+        f"z {c['z_top']:g}-{c['z_bottom']:g} m, start {start}, "
+        f"start_fraction {c['start_fraction']:g}, noise {c['noise']:g} °C, "
+        f"dist {c['dist']:g} m, thrusters {c['thrusters']}"
     )
-    print(f"measured gradient: {metrics['gradient_final']:.4f} °C/m")
-    t_c = metrics["t_converge_s"]
+    print(f"z_hat / z_hat_MAF: {m['z_hat_final']:.3f} / {m['z_hat_maf_final']:.3f} m")
+    print(f"true max gradient: {m['max_gradient_true']:.4f} °C/m at {m['z_true']:.3f} m")
+    held = "the global maximum" if m["maximum_held"] == "global" else "a local maximum"
+    print(
+        f"maxima:            global {m['z_true_global']:.2f} m, nearest local "
+        f"{m['z_true_local']:.2f} m (holds {held})"
+    )
+    print(f"measured gradient: {m['gradient_final']:.4f} °C/m")
+    t_c = m["t_converge_s"]
     print(f"converged at:      {'never' if t_c is None else f'{t_c:.1f} s'}")
-    print(f"steady-state err:  {metrics['steady_state_error_m']:.4f} m")
-    print(f"RMS depth error:   {metrics['rms_error_m']:.3f} m")
-    print(f"crossings:         {metrics['crossings']}")
-    print(f"energy:            {metrics['energy_J']:.1f} J")
+    print(f"steady-state err:  {m['steady_state_error_m']:.4f} m")
+    print(f"RMS depth error:   {m['rms_error_m']:.3f} m")
+    print(f"crossings:         {m['crossings']}")
+    print(f"energy:            {m['energy_J']:.1f} J")
     return 0

@@ -66,6 +66,10 @@ class Field:
         Depth [m] and value [°C/m] of the maximum gradient −dT/dz at each time.
     name : str
         Description of the source.
+    recorded : bool
+        True for a field built from measurements (a cast, legs of a log, a
+        chain): :func:`ctdkit.esc.replay` then uses the recorded-data defaults
+        of :mod:`ctdkit.esc.recorded`.
     """
 
     z0: float
@@ -75,6 +79,7 @@ class Field:
     z_true: FloatArray
     g_true: FloatArray
     name: str = "field"
+    recorded: bool = False
 
     def __post_init__(self) -> None:
         t = self.temperature
@@ -234,7 +239,7 @@ def field_from_cast(
     res = bin_average_array(z[ok], t[ok], check_positive(spacing, "spacing"))
     table = _fill(res.centers, res.mean, name)[None, :]
     zt, gt = _table_truth(res.centers, table)
-    return Field(float(res.centers[0]), spacing, table, np.zeros(1), zt, gt, name)
+    return Field(float(res.centers[0]), spacing, table, np.zeros(1), zt, gt, name, True)
 
 
 def field_from_profiles(
@@ -273,4 +278,4 @@ def field_from_profiles(
     order = np.argsort(t)
     table = np.stack([_fill(z, temp[i], f"{name}[{i}]") for i in order])
     zt, gt = _table_truth(z, table)
-    return Field(float(z[0]), dz, table, t[order], zt, gt, name)
+    return Field(float(z[0]), dz, table, t[order], zt, gt, name, True)

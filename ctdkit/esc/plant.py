@@ -103,7 +103,7 @@ def parameter_vector(config: ESCConfig) -> FloatArray:
     Examples
     --------
     >>> p = parameter_vector(ESCConfig())
-    >>> p[P.KP], p[P.A1], p.size == P.SIZE
+    >>> float(p[P.KP]), float(p[P.A1]), p.size == P.SIZE
     (25.0, 0.5, True)
     """
     p = np.zeros(PSIZE)

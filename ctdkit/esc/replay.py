@@ -36,8 +36,16 @@ from ctdkit.esc.mission import (
     transit_reference,
 )
 from ctdkit.esc.plant import Plant
+from ctdkit.esc.recorded import convergence_note, maxima, recorded_config, recorded_duration
 
-__all__ = ["ReplayResult", "batch_replay", "field_from_dataset", "make_field", "replay"]
+__all__ = [
+    "ReplayResult",
+    "batch_replay",
+    "field_from_dataset",
+    "make_field",
+    "replay",
+    "resolve_defaults",
+]
 
 #: Default interval of the stored series [s] (25 001 samples for 2500 s).
 RECORD_DT = 0.1
@@ -67,6 +75,10 @@ class ReplayResult:
         The tabulated environment.
     config : ESCConfig
         The parameters used.
+    mission : str
+        The mission run.
+    start_depth : float or None
+        The start depth given (None: the mission's default).
     """
 
     series: xr.Dataset
@@ -74,6 +86,45 @@ class ReplayResult:
     profiles: xr.Dataset | None
     field: Field
     config: ESCConfig
+    mission: str = "esc"
+    start_depth: float | None = None
+
+    @property
+    def converged(self) -> bool:
+        """True when Ẑ_MAF settled within 0.5 m of the true maximum (``t_converge_s`` is set)."""
+        return self.metrics.t_converge_s is not None
+
+    def summary(self) -> dict[str, Any]:
+        """The numbers of ``ctdkit replay --json``: metrics, maxima, convergence and the config.
+
+        Keys: every :class:`ESCMetrics` field, ``converged``, ``z_true_global``
+        and ``z_true_local`` (the largest maximum of the measured gradient
+        within the limits, and the local maximum nearest to the final Ẑ_MAF:
+        equal when the tracker holds the global one), ``maximum_held``
+        (``'global'`` or ``'local'``), ``note`` (why it did not settle, or
+        None), ``mission`` and ``config`` (every ESCConfig parameter, the
+        mission, duration and start depth).
+        """
+        m = self.metrics
+        t_end = float(self.series["time"].values[-1])
+        z_g, _, z_l, _ = maxima(self.field, self.config, m.z_hat_maf_final, t_end)
+        return {
+            **m.to_dict(),
+            "converged": self.converged,
+            "z_true_global": z_g,
+            "z_true_local": z_l,
+            "maximum_held": "global" if z_l == z_g else "local",
+            "note": convergence_note(self),
+            "mission": self.mission,
+            "config": {
+                **self.config.to_dict(),
+                "kp": self.config.kp,
+                "omega_h": self.config.cutoff,
+                "mission": self.mission,
+                "duration": m.duration_s,
+                "start_depth": self.start_depth,
+            },
+        }
 
     def profiles_as_cast(self) -> xr.Dataset | None:
         """The four profiles as a raw ctdkit cast (dim ``sample``; depth, temperature, time).
@@ -242,9 +293,9 @@ def replay(
     source: Any,
     config: ESCConfig | None = None,
     *,
-    duration: float = 2500.0,
+    duration: float | None = None,
     start_depth: float | None = None,
-    mission: Mission = "esc",
+    mission: Mission | None = None,
     leg: str = "down",
     time_varying: bool = False,
     rng: SeedLike = None,
@@ -260,16 +311,24 @@ def replay(
         analytic profile, a tabulated :class:`Field`, a callable ``T(z)`` or a
         ctdkit cast (see :func:`field_from_dataset`).
     config : ESCConfig, optional
-        Parameters; default table 6.3.
-    duration : float, default 2500
-        Simulated time [s].
+        Parameters; default table 6.3 for synthetic sources, and for recorded
+        data (a Dataset, or a :class:`Field` with ``recorded=True``)
+        :func:`ctdkit.esc.recorded.recorded_config`: the thesis's real-data
+        gains (A1 0.1, A2 1.25, K_ζ 3, §7.3), the first ESC reference at the
+        largest measured gradient and the limits of the data's useful range.
+    duration : float, optional
+        Simulated time [s]; default 2500, and for recorded data with the
+        default mission the four profiles + 1500 s
+        (:func:`~ctdkit.esc.recorded.recorded_duration`).
     start_depth : float, optional
         Depth where the vehicle starts (``esc``) or the first ESC reference
-        (``profiles-surface-esc``; default the 40 % rule) [m]; default
-        ``z_top`` for ``esc``.  Clipped to ``[z_top, z_bottom]``; NaN or inf
-        raises ValueError.
-    mission : {'esc', 'profiles-then-esc', 'profiles-surface-esc'}
-        Mission logic of thesis fig. 3.5 (see :mod:`ctdkit.esc.mission`).
+        (``profiles-surface-esc``; default the ``start_fraction`` rule) [m];
+        default ``z_top`` for ``esc``.  Clipped to ``[z_top, z_bottom]``; NaN
+        or inf raises ValueError.
+    mission : {'esc', 'profiles-then-esc', 'profiles-surface-esc'}, optional
+        Mission logic of thesis fig. 3.5 (see :mod:`ctdkit.esc.mission`);
+        default ``'esc'``, and ``'profiles-surface-esc'`` for recorded data
+        unless a ``start_depth`` is given.
     leg : {'down', 'up'}
         Leg of a raw cast to use.
     time_varying : bool
@@ -291,13 +350,55 @@ def replay(
     >>> round(r.metrics.z_hat_maf_final, 1), round(r.metrics.gradient_final, 3)
     (15.0, 0.224)
     """
-    config = ESCConfig() if config is None else config
-    field = make_field(source, config, duration=duration, leg=leg, time_varying=time_varying)
+    base = ESCConfig() if config is None else config
+    field = make_field(
+        source, base, duration=2500.0 if duration is None else duration, leg=leg,
+        time_varying=time_varying,
+    )  # fmt: skip
+    if mission is None and start_depth is not None:
+        mission = "esc"  # a start depth given: ESC from there (the thesis's §7.3 runs)
+    config, mission, duration = resolve_defaults(field, config, mission, duration)
     run, profiles = _run_mission(
         field, config, duration, start_depth, mission, rng, record_dt, fast
     )
     series = _series(run.out[:, : run.row], field, config)
-    return ReplayResult(series, _metrics(run, field, config, duration), profiles, field, config)
+    return ReplayResult(
+        series,
+        _metrics(run, field, config, duration),
+        profiles,
+        field,
+        config,
+        mission,
+        start_depth,
+    )
+
+
+def resolve_defaults(
+    field: Field, config: ESCConfig | None, mission: str | None, duration: float | None
+) -> tuple[ESCConfig, str, float]:
+    """The configuration, mission and duration a replay of ``field`` uses when not given.
+
+    Synthetic fields: table 6.3, ``'esc'``, 2500 s.  Recorded fields
+    (``field.recorded``): :func:`~ctdkit.esc.recorded.recorded_config`,
+    ``'profiles-surface-esc'`` and
+    :func:`~ctdkit.esc.recorded.recorded_duration` (2500 s for ``'esc'``).
+
+    Examples
+    --------
+    >>> from ctdkit.esc import make_field
+    >>> field = make_field("gaussian", ESCConfig())
+    >>> cfg, mission, duration = resolve_defaults(field, None, None, None)
+    >>> cfg == ESCConfig(), mission, duration
+    (True, 'esc', 2500.0)
+    """
+    recorded = bool(getattr(field, "recorded", False))
+    if config is None:
+        config = recorded_config(field) if recorded else ESCConfig()
+    if mission is None:
+        mission = "profiles-surface-esc" if recorded else "esc"
+    if duration is None:
+        duration = recorded_duration(config) if recorded and mission != "esc" else 2500.0
+    return config, mission, float(duration)
 
 
 def _metrics(run: Plant, field: Field, config: ESCConfig, duration: float) -> ESCMetrics:

@@ -1,0 +1,281 @@
+r"""Defaults for replays on recorded data, the maxima a tracker can hold, and why it did not settle.
+
+The thesis's table 6.3 is tuned on smooth synthetic profiles (ch. 6).  On
+recorded casts (thesis §7.3, the MARES AUV casts) it changes three settings,
+so that noise and fine structure do not trap the ESC in a local maximum:
+A1 = 0.1, A2 = 1.25 m, K_ζ = 3 (:data:`REAL_DATA`), and it starts the ESC near
+the thermocline instead of at the surface.  :func:`recorded_config` applies
+those settings with a profile-first mission (fig. 3.5,
+``profiles-surface-esc``) whose first ESC reference is the depth of the
+largest gradient the vehicle measured in its four profiles
+(``start_fraction = 1``), and mission limits from the data's useful range
+(:func:`useful_range`), so that a 2000 m Argo cast does not send the profiler
+through 2000 m of quiet water.
+
+:func:`maxima` names the largest maximum of the gradient within the mission
+limits (``z_true_global``) and the local maximum nearest to where the tracker
+ended (``z_true_local``); :func:`convergence_note` says in one line why an
+estimate never settled.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ctdkit._typing import FloatArray
+from ctdkit.esc.config import ESCConfig
+from ctdkit.esc.environment import Field
+
+__all__ = [
+    "DEPTH_MARGIN",
+    "REAL_DATA",
+    "SIGNIFICANT_FRACTION",
+    "SURFACE_LAYER",
+    "convergence_note",
+    "maxima",
+    "recorded_config",
+    "recorded_duration",
+    "sensor_gradient_profile",
+    "useful_range",
+]
+
+#: The thesis's settings for recorded data (§7.3: "A1 = 0.1, A2 = 1.25, K_ζ = 3").
+REAL_DATA: dict[str, float] = {"a1": 0.1, "a2": 1.25, "k_zeta": 3.0}
+#: A gradient counts as significant above this fraction of the largest one (:func:`useful_range`).
+SIGNIFICANT_FRACTION = 0.2
+#: Depth kept below the deepest significant gradient [m] (:func:`useful_range`).
+DEPTH_MARGIN = 10.0
+#: Shallowest default upper limit on recorded data [m]: real casts carry
+#: surface-soak and wave artefacts in their top metres (the MANIFEST of the
+#: test data drops the top 3 m for the same reason).
+SURFACE_LAYER = 3.0
+#: Shallowest default lower limit [m] (table 6.3's z_bottom).
+MIN_BOTTOM = 30.0
+#: Time left for the ESC after the four profiles [s] (:func:`recorded_duration`).
+ESC_TIME = 1500.0
+
+
+def sensor_gradient_profile(
+    field: Field, dist: float, t: float = 0.0
+) -> tuple[FloatArray, FloatArray]:
+    """What two sensors ∓``dist`` about the CM measure at each depth of the field's grid.
+
+    Returns the depths [m] and y(z) = −(T(z + dist) − T(z − dist))/(2 dist) [°C/m]
+    at time ``t`` [s] (the static map the ESC climbs).
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_function
+    >>> f = field_from_function(lambda z: 20 - 0.1 * z, (0, 10))
+    >>> z, y = sensor_gradient_profile(f, 0.5)
+    >>> round(float(y[500]), 6)
+    0.1
+    """
+    z = field.depth
+    y = -(field(z + dist, t) - field(z - dist, t)) / (2.0 * dist)
+    return z, np.asarray(y, dtype=float)
+
+
+def useful_range(field: Field, dist: float = 0.5, z_top: float = 0.675) -> tuple[float, float]:
+    """Mission limits [m] from the data: the surface limit and the data's useful depth.
+
+    The lower limit is the deepest depth where the measured gradient (two
+    sensors ∓``dist``, at any time of the field) still reaches
+    :data:`SIGNIFICANT_FRACTION` (20 %) of its largest value below ``z_top``, plus
+    :data:`DEPTH_MARGIN` (10 m), at least :data:`MIN_BOTTOM` (30 m, table 6.3)
+    and never deeper than the deepest record minus ``dist`` (so the lower
+    sensor stays in the data).  The upper limit is ``z_top``, moved down to
+    the shallowest record + ``dist`` when the data start deeper
+    (:func:`recorded_config` passes at least :data:`SURFACE_LAYER`, 3 m).
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_cast
+    >>> z = np.arange(0.0, 2000.0, 2.0)
+    >>> f = field_from_cast(z, 4 + 16 / (1 + np.exp((z - 40) / 3)))   # Argo-like: 2000 m
+    >>> useful_range(f)
+    (0.75, 58.25)
+    >>> useful_range(f, z_top=3.0)
+    (3.0, 58.25)
+    """
+    z = field.depth
+    top = max(float(z_top), float(z[0]) + dist)
+    deepest = float(z[-1]) - dist
+    times = field.times if field.times.size <= 400 else field.times[:: field.times.size // 400]
+    g = np.max([sensor_gradient_profile(field, dist, float(t))[1] for t in times], axis=0)
+    below = z >= top
+    if not below.any() or not np.nanmax(g[below]) > 0:
+        return top, max(deepest, top + 1.0)
+    sig = np.flatnonzero(below & (g >= SIGNIFICANT_FRACTION * np.nanmax(g[below])))
+    bottom = max(float(z[sig[-1]]) + DEPTH_MARGIN, MIN_BOTTOM)
+    return top, float(min(bottom, max(deepest, top + 1.0)))
+
+
+def recorded_config(field: Field, config: ESCConfig | None = None, **changes: Any) -> ESCConfig:
+    """Replay settings for a recorded field: §7.3 gains, profile-first start, data limits.
+
+    ``config`` (default table 6.3) gets :data:`REAL_DATA`, ``start_fraction = 1``
+    (the first ESC reference is the depth of the largest measured gradient)
+    and the limits of :func:`useful_range` with ``z_top`` at least
+    :data:`SURFACE_LAYER` (3 m); ``changes`` (e.g. the options a user gave on
+    the command line) override any of them.
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_cast
+    >>> z = np.arange(0.0, 50.0, 0.5)
+    >>> cfg = recorded_config(field_from_cast(z, 20 - 4 * np.tanh((z - 12) / 2)))
+    >>> cfg.a1, cfg.a2, cfg.k_zeta, cfg.start_fraction, cfg.z_top, cfg.z_bottom
+    (0.1, 1.25, 3.0, 1.0, 3.0, 30.0)
+    """
+    base = ESCConfig() if config is None else config
+    dist = float(changes.get("dist", base.dist))
+    top, bottom = useful_range(
+        field, dist, float(changes.get("z_top", max(base.z_top, SURFACE_LAYER)))
+    )
+    settings: dict[str, Any] = {
+        **REAL_DATA,
+        "start_fraction": 1.0,
+        "z_top": top,
+        "z_bottom": bottom,
+    }
+    settings.update(changes)
+    return base.replace(**settings)
+
+
+def recorded_duration(config: ESCConfig) -> float:
+    """Default time of a profile-first mission [s]: four profiles + 1500 s of ESC (≥ 2500 s).
+
+    Examples
+    --------
+    >>> recorded_duration(ESCConfig(z_bottom=100.0))
+    3089.2
+    """
+    profiles = 4 * (config.z_bottom - config.z_top) / config.profile_speed
+    return float(round(max(2500.0, profiles + ESC_TIME), 1))
+
+
+def _local_maxima(z: FloatArray, y: FloatArray, floor: float) -> FloatArray:
+    """Depths of the local maxima of ``y`` above ``floor`` (plateaus: their middle)."""
+    keep = np.flatnonzero(y >= floor)
+    peaks = []
+    for run in np.split(keep, np.flatnonzero(np.diff(keep) > 1) + 1):
+        if run.size == 0:
+            continue
+        seg = y[run]
+        inner = (seg[1:-1] >= seg[:-2]) & (seg[1:-1] >= seg[2:])
+        cand = list(run[1:-1][inner]) + [run[int(np.argmax(seg))]]
+        peaks += [int(c) for c in cand]
+    if not peaks:
+        return np.zeros(0)
+    idx = np.unique(peaks)
+    # merge plateaus / neighbours within one sensor baseline into their best point
+    out = [idx[0]]
+    for i in idx[1:]:
+        if z[i] - z[out[-1]] <= 1.0:
+            if y[i] > y[out[-1]]:
+                out[-1] = i
+        else:
+            out.append(i)
+    return z[np.asarray(out)]
+
+
+def maxima(
+    field: Field, config: ESCConfig, z_end: float, t: float = 0.0
+) -> tuple[float, float, float, float]:
+    """The global maximum and the local maximum nearest to ``z_end`` of the measured gradient.
+
+    The gradient is what the two sensors measure (:func:`sensor_gradient_profile`)
+    at time ``t``, within ``[z_top, z_bottom]``; local maxima are those above
+    a third of the global one, merged within 1 m.
+
+    Returns
+    -------
+    tuple of float
+        ``(z_global, y_global, z_local, y_local)`` [m, °C/m, m, °C/m];
+        ``z_local == z_global`` when the tracker holds the global maximum.
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_function
+    >>> two = lambda z: 20 - 1.0 * np.tanh((z - 6) / 1) - 2.0 * np.tanh((z - 14) / 1)
+    >>> f = field_from_function(two, (0, 30))
+    >>> [round(v, 1) for v in maxima(f, ESCConfig(), 6.3)]
+    [14.0, 1.8, 6.0, 0.9]
+    """
+    z, y = sensor_gradient_profile(field, config.dist, t)
+    inside = (z >= config.z_top) & (z <= config.z_bottom)
+    z, y = z[inside], y[inside]
+    if z.size == 0:
+        return (math.nan,) * 4
+    k = int(np.argmax(y))
+    z_g, y_g = float(z[k]), float(y[k])
+    peaks = _local_maxima(z, y, y_g / 3.0) if y_g > 0 else np.zeros(0)
+    if peaks.size == 0 or not math.isfinite(z_end):
+        return z_g, y_g, z_g, y_g
+    z_l = float(peaks[np.argmin(np.abs(peaks - z_end))])
+    if abs(z_l - z_g) <= 1.0:
+        z_l = z_g
+    return z_g, y_g, z_l, float(np.interp(z_l, z, y))
+
+
+def convergence_note(result: Any) -> str | None:
+    """One line saying why a replay's estimate never settled (None when it converged).
+
+    Checks, in order: no measurable gradient anywhere within the limits; a
+    gradient below the sensor noise; no gradient where the ESC started; the
+    estimate pinned at a limit; still moving over the last three periods; or
+    settled away from the true maximum.
+    """
+    m, cfg, s = result.metrics, result.config, result.series
+    if m.t_converge_s is not None:
+        return None
+    z, y = sensor_gradient_profile(result.field, cfg.dist, float(s["time"].values[-1]))
+    inside = (z >= cfg.z_top) & (z <= cfg.z_bottom)
+    g_max = float(np.max(y[inside])) if inside.any() else 0.0
+    if not g_max > 1e-6:
+        return (
+            f"no temperature gradient between z_top {cfg.z_top:g} m and z_bottom {cfg.z_bottom:g} m"
+        )
+    noise = cfg.noise * math.sqrt(2.0) / (2.0 * cfg.dist)
+    if noise > 0 and g_max < noise:
+        return (
+            f"the largest gradient {g_max:.3g} °C/m is below the sensor noise "
+            f"({noise:.3g} °C/m for σ = {cfg.noise:g} °C)"
+        )
+    esc = s["state"].values == 2
+    if esc.any():
+        i0 = int(np.argmax(esc))
+        z0 = float(s["z_hat"].values[i0])
+        y0 = float(np.interp(z0, z, y))
+        if abs(y0) < 0.01 * g_max and abs(float(s["z_hat_maf"].values[-1]) - z0) < 0.5:
+            return (
+                f"no gradient at the start depth {z0:.2f} m ({y0:.2g} °C/m; the maximum "
+                f"{g_max:.3g} °C/m is at {m.z_true:.2f} m): start nearer, or use a "
+                "profile-first mission"
+            )
+    zm = float(m.z_hat_maf_final)
+    for name, lim in (("z_top", cfg.z_top), ("z_bottom", cfg.z_bottom)):
+        if abs(zm - lim) < 0.05:
+            return f"the estimate is pinned at {name} = {lim:g} m"
+    t = s["time"].values
+    last = s["z_hat_maf"].values[t >= t[-1] - 3 * cfg.period]
+    if np.ptp(last) > cfg.track_tolerance:
+        return (
+            f"the estimate still moves ({np.ptp(last):.2f} m over the last three periods): "
+            "run longer or raise K_zeta"
+        )
+    z_g, _, z_l, y_l = maxima(result.field, cfg, zm, float(t[-1]))
+    if z_l != z_g and abs(zm - z_l) < 1.0:
+        return (
+            f"the estimate settled at {zm:.2f} m on a local maximum "
+            f"({y_l:.3g} °C/m at {z_l:.2f} m); "
+            f"the global one is at {z_g:.2f} m"
+        )
+    return (
+        f"the estimate settled at {zm:.2f} m, {abs(zm - m.z_true):.2f} m from the true maximum "
+        f"at {m.z_true:.2f} m (tolerance 0.5 m)"
+    )

@@ -1,0 +1,116 @@
+"""Recorded-data defaults of the ESC replay (issue #16 items 1, 3): §7.3 gains, limits, maxima."""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import numpy as np
+import pytest
+
+from ctdkit.esc import ESCConfig, field_from_cast, field_from_dataset, replay
+from ctdkit.esc.recorded import (
+    REAL_DATA,
+    maxima,
+    recorded_config,
+    recorded_duration,
+    useful_range,
+)
+
+FAST = ESCConfig(dt=0.01)
+
+
+def _two_steps(z):
+    """A weak upper step (0.5 °C/m at 8 m) over a strong lower one (1.5 °C/m at 16 m)."""
+    return 20 - 0.5 * np.tanh((z - 8) / 1.0) - 1.5 * np.tanh((z - 16) / 1.0)
+
+
+@pytest.fixture(scope="module")
+def two_step_field():
+    z = np.arange(0.0, 40.0, 0.1)
+    return field_from_cast(z, _two_steps(z), name="two steps")
+
+
+def test_synthetic_sources_keep_table_6_3():
+    r = replay("thesis-parabola", duration=50.0)
+    assert r.config == ESCConfig() and r.mission == "esc"
+    assert r.summary()["config"]["a1"] == 0.5
+
+
+def test_recorded_defaults(two_step_field):
+    cfg = recorded_config(two_step_field)
+    assert {k: getattr(cfg, k) for k in REAL_DATA} == REAL_DATA
+    assert (cfg.start_fraction, cfg.z_top) == (1.0, 3.0)
+    # 10 m below the deepest gradient of 20 % of the maximum (≈ 17.8 m), at least 30 m
+    assert cfg.z_bottom == pytest.approx(30.0)
+    assert recorded_duration(cfg) == 2500.0
+    # options given override the defaults (the CLI passes the user's flags)
+    assert recorded_config(two_step_field, a1=0.3, z_bottom=25.0).a1 == 0.3
+
+
+def test_deep_cast_limit_is_the_useful_range():
+    z = np.arange(0.0, 2000.0, 2.0)
+    f = field_from_cast(z, 4 + 16 / (1 + np.exp((z - 150) / 8)))
+    top, bottom = useful_range(f, z_top=3.0)
+    # the 20 % gradient level lies ≈ 26 m below the 150 m peak: bottom ≈ 186 m, not 1999 m
+    assert top == 3.0 and 180 < bottom < 195
+
+
+def test_local_and_global_maxima(two_step_field):
+    # the recorded default (profiles, then ESC from the largest measured gradient) holds the
+    # global maximum; the plain ESC started above the upper step climbs the nearer one
+    r = replay(two_step_field, recorded_config(two_step_field, dt=0.01))
+    s = r.summary()
+    assert r.mission == "profiles-surface-esc" and s["maximum_held"] == "global"
+    assert s["z_true_global"] == pytest.approx(16.0, abs=0.3)  # 0.5 m bins: 15.75 or 16.25
+    assert abs(s["z_hat_maf_final"] - 16.0) < 0.5 and s["converged"]
+    r = replay(two_step_field, FAST, mission="esc", start_depth=5.0, duration=600.0)
+    s = r.summary()
+    assert s["maximum_held"] == "local" and s["z_true_local"] == pytest.approx(8.0, abs=0.3)
+    assert s["converged"] is False and "local maximum" in s["note"]
+    z_g, y_g, z_l, y_l = maxima(two_step_field, FAST, 7.0)
+    assert (round(z_g), round(z_l)) == (16, 8) and y_g > 2.5 * y_l
+
+
+def test_no_gradient_note():
+    z = np.arange(0.0, 40.0, 0.5)
+    r = replay(field_from_cast(z, np.full_like(z, 12.0)), FAST.replace(z_bottom=30.0),
+               mission="esc", start_depth=10.0, duration=200.0)  # fmt: skip
+    assert not r.converged and r.summary()["note"].startswith("no temperature gradient")
+
+
+def test_start_depth_without_mission_runs_esc(two_step_field):
+    r = replay(two_step_field, FAST, start_depth=15.0, duration=300.0)
+    assert r.mission == "esc" and abs(r.metrics.z_hat_maf_final - 16.0) < 0.5
+
+
+def test_real_lake_cast_within_1m_of_the_binned_maximum(shared_data):
+    # tuning-set cast (benchmarks/bench_esc_recorded.py): Sparkling Lake, day 100
+    from ctdkit.io import read
+    from ctdkit.thermocline import thermocline_depth
+
+    ds = read(shared_data / "lake" / "Sparkling.daily.wtr").isel(cast=100)
+    field = field_from_dataset(ds)
+    r = replay(field, recorded_config(field, dt=0.01))
+    z_b, _ = thermocline_depth(ds["depth"].values, ds["temperature"].values, spacing=1.0)
+    # measured: Ẑ_MAF 8.84 m vs the 1 m-binned maximum at 9.0 m (labelled between bins)
+    assert abs(r.metrics.z_hat_maf_final - float(z_b)) < 1.0
+    assert r.converged and r.config.z_bottom == pytest.approx(17.5)
+
+
+def test_cli_not_converged_says_why(tmp_path, capsys):
+    from ctdkit.cli import main
+
+    z = np.arange(0.0, 40.0, 0.5)
+    path = tmp_path / "flat.csv"
+    path.write_text("depth,temperature\n" + "".join(f"{v},12.0\n" for v in z))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        status = main(["replay", str(path), "--dt", "0.01", "--duration", "100",
+                       "--mission", "esc", "--json"])  # fmt: skip
+    out, err = capsys.readouterr()
+    data = json.loads(out)
+    assert status == 0 and data["converged"] is False
+    assert data["config"]["a1"] == 0.1 and data["config"]["mission"] == "esc"
+    lines = [ln for ln in err.splitlines() if "not converged" in ln]
+    assert len(lines) == 1 and "no temperature gradient" in lines[0]
