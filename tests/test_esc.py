@@ -440,10 +440,11 @@ def test_glider_yoyo_time_varying(shared_data):
     from ctdkit.io import read
 
     f = field_from_dataset(read(shared_data / "glider/p5420304.nc"), time_varying=True)
-    assert f.times.size == 2 and f.times[1] > 3600  # down and up legs, hours apart
+    # down and up legs, hours apart (8 rows per interval: the blend's truth)
+    assert f.times.size == 9 and f.times[-1] > 3600
     # thermistor chain (cast, depth) on irregular levels: regridded, one profile per day
     lake = field_from_dataset(read(shared_data / "lake/Sparkling.daily.wtr"), time_varying=True)
-    assert lake.times.size == 200 and lake.times[1] == 86400.0
+    assert lake.times.size == 199 * 8 + 1 and lake.times[8] == 86400.0
     assert np.allclose(np.diff(lake.depth), lake.dz)
 
 
@@ -460,6 +461,8 @@ JSON_KEYS = [
     "crossings",
     "energy_J",
     "duration_s",
+    "t_first_lock_s",
+    "fraction_within_1m",
     "converged",
     "z_true_global",
     "z_true_local",

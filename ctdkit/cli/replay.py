@@ -27,6 +27,8 @@ JSON_KEYS = (
     "crossings",
     "energy_J",
     "duration_s",
+    "t_first_lock_s",
+    "fraction_within_1m",
     "converged",
     "z_true_global",
     "z_true_local",

@@ -27,7 +27,7 @@ gradient of its table.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -129,6 +129,44 @@ class Field:
         ta = at[(i, *idx)]
         tb = at[(i + 1, *idx)]
         return ta + u * (tb - ta)
+
+    def rescaled(self, time_scale: float) -> Field:
+        """The same field replayed ``time_scale`` times faster (times divided by it).
+
+        Examples
+        --------
+        >>> f = field_from_profiles([0, 86400], [0.0, 1.0], [[20.0, 19.0], [21.0, 19.0]])
+        >>> f.rescaled(100).times[[0, -1]].tolist()
+        [0.0, 864.0]
+        """
+        scale = check_positive(time_scale, "time_scale")
+        if scale == 1.0 or self.times.size == 1:
+            return self
+        return replace(self, times=self.times / scale, name=f"{self.name} (×{scale:g} faster)")
+
+    def truth_within(self, z_top: float, z_bottom: float) -> Field:
+        """The same field with its truth taken only over depths in ``[z_top, z_bottom]`` [m].
+
+        A recorded cast's largest gradient may sit outside the mission limits
+        (a surface artefact above ``z_top``, a deep step below ``z_bottom``);
+        the tracker can only be judged against the maximum it can reach.
+
+        Examples
+        --------
+        >>> z = np.arange(0.0, 30.0, 0.5)
+        >>> f = field_from_cast(z, 20 - 3 * np.tanh(z - 1) - np.tanh((z - 15) / 2))
+        >>> float(f.z_true[0]), float(f.truth_within(3.0, 30.0).z_true[0])
+        (1.25, 15.25)
+        """
+        z = self.depth
+        keep = (z >= z_top) & (z <= z_bottom)
+        if keep.sum() < 3:
+            return self
+        g = -np.gradient(self.temperature, z, axis=-1)
+        g = np.where(keep[None, :], g, -np.inf)
+        k = np.argmax(g, axis=-1)
+        gt = np.take_along_axis(g, k[:, None], axis=-1)[:, 0]
+        return replace(self, z_true=z[k], g_true=gt)
 
     def truth(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Depth [m] and value [°C/m] of the maximum gradient at times ``t`` [s]."""
@@ -243,9 +281,20 @@ def field_from_cast(
 
 
 def field_from_profiles(
-    times: ArrayLike, depth: ArrayLike, temperature: ArrayLike, *, name: str = "profiles"
+    times: ArrayLike,
+    depth: ArrayLike,
+    temperature: ArrayLike,
+    *,
+    name: str = "profiles",
+    substeps: int = 8,
 ) -> Field:
     """Time-varying field from binned profiles on a common regular grid.
+
+    Between two profiles the field is their linear blend in time.  The
+    maximum of a blend does not move linearly (it stays on one profile's peak,
+    then jumps to the other's), so the blend is tabulated at ``substeps``
+    instants per interval and the truth taken on each: the field (and what
+    the sensors see) is unchanged, only its truth is exact at those instants.
 
     Parameters
     ----------
@@ -255,14 +304,16 @@ def field_from_profiles(
         Regular depth grid [m], shape ``(m,)``.
     temperature : array_like
         Temperature [°C], shape ``(n, m)``; NaNs are filled along depth.
+    substeps : int, default 8
+        Rows per interval between two profiles (1: only the profiles).
 
     Examples
     --------
     >>> z = np.arange(0.0, 20.5, 0.5)
     >>> temp = np.stack([20 - np.tanh((z - c) / 2) for c in (8.0, 12.0)])
     >>> f = field_from_profiles([0, 100], z, temp)
-    >>> [float(v) for v in f.truth([0, 50, 100])[0]]
-    [8.0, 10.0, 12.0]
+    >>> [float(v) for v in f.truth([0, 25, 75, 100])[0]]
+    [8.0, 8.0, 12.0, 12.0]
     """
     t = as_float_array(times, "times", ndim=1, min_size=1)
     z = as_float_array(depth, "depth", ndim=1, min_size=2)
@@ -272,10 +323,18 @@ def field_from_profiles(
             f"temperature must have shape (len(times), len(depth)) = {(t.size, z.size)}; "
             f"found {temp.shape}"
         )
+    if not (isinstance(substeps, int) and substeps >= 1):
+        raise ValueError(f"substeps must be an int >= 1; found {substeps!r}")
     dz = float(z[1] - z[0])
     if not np.allclose(np.diff(z), dz):
         raise ValueError("depth must be a regular grid (constant spacing)")
     order = np.argsort(t)
     table = np.stack([_fill(z, temp[i], f"{name}[{i}]") for i in order])
+    t = t[order]
+    if substeps > 1 and t.size > 1:
+        u = np.arange(substeps) / substeps
+        t = np.r_[(t[:-1, None] + u * np.diff(t)[:, None]).ravel(), t[-1]]
+        a, b = table[:-1, None, :], table[1:, None, :]
+        table = np.concatenate([(a + u[None, :, None] * (b - a)).reshape(-1, z.size), table[-1:]])
     zt, gt = _table_truth(z, table)
-    return Field(float(z[0]), dz, table, t[order], zt, gt, name, True)
+    return Field(float(z[0]), dz, table, t, zt, gt, name, True)

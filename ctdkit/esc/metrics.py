@@ -9,10 +9,20 @@ import numpy as np
 from ctdkit._typing import ArrayLike
 from ctdkit._validation import as_float_array
 
-__all__ = ["CONVERGENCE_TOLERANCE", "ESCMetrics", "compute_metrics"]
+__all__ = [
+    "CONVERGENCE_TOLERANCE",
+    "LOCK_TIME",
+    "ESCMetrics",
+    "compute_metrics",
+    "first_lock",
+    "fraction_within",
+]
 
 #: abs(Ẑ_MAF − z_true) that counts as converged [m].
 CONVERGENCE_TOLERANCE = 0.5
+#: A tracker has *locked* once its estimate stayed within 1 m of the true
+#: max-gradient depth for this long [s] (one thesis perturbation period).
+LOCK_TIME = 30.0
 
 
 @dataclass(frozen=True)
@@ -123,3 +133,45 @@ def compute_metrics(
         energy_J=float(energy),
         duration_s=float(duration),
     )
+
+
+def first_lock(
+    time: np.ndarray, estimate: np.ndarray, z_true: np.ndarray, hold: float = LOCK_TIME
+) -> float | None:
+    """Start of the first stretch of ``hold`` [s] with abs(estimate − z_true) ≤ 1 m (None: never).
+
+    Examples
+    --------
+    >>> t = np.arange(0.0, 100.0)
+    >>> first_lock(t, np.where(t < 20, 5.0, 0.5), np.zeros_like(t))
+    20.0
+    """
+    ok = np.abs(np.asarray(estimate) - np.asarray(z_true)) <= 1.0
+    ok &= np.isfinite(estimate)
+    if not ok.any():
+        return None
+    d = np.diff(np.concatenate([[0], ok.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(d == 1), np.flatnonzero(d == -1) - 1
+    long = (time[ends] - time[starts] >= hold) | (ends == time.size - 1) & (
+        time[-1] - time[starts] >= min(hold, 0.5 * (time[-1] - time[0]))
+    )
+    return float(time[starts[long][0]]) if long.any() else None
+
+
+def fraction_within(
+    time: np.ndarray, z: np.ndarray, z_true: np.ndarray, since: float | None, tolerance: float = 1.0
+) -> float | None:
+    """Fraction of the samples from ``since`` [s] on with abs(z − z_true) ≤ ``tolerance`` [m].
+
+    None when ``since`` is None (never locked).
+
+    Examples
+    --------
+    >>> t = np.arange(10.0)
+    >>> fraction_within(t, np.r_[[5.0] * 5, [0.2] * 5], np.zeros(10), 4.0)
+    0.8333333333333334
+    """
+    if since is None:
+        return None
+    after = np.asarray(time) >= since
+    return float(np.mean(np.abs(np.asarray(z)[after] - np.asarray(z_true)[after]) <= tolerance))

@@ -34,7 +34,10 @@ __all__ = [
     "REAL_DATA",
     "SIGNIFICANT_FRACTION",
     "SURFACE_LAYER",
+    "MAX_SPAN",
+    "NO_GRADIENT",
     "convergence_note",
+    "default_time_scale",
     "maxima",
     "recorded_config",
     "recorded_duration",
@@ -56,6 +59,11 @@ SURFACE_LAYER = 3.0
 MIN_BOTTOM = 30.0
 #: Time left for the ESC after the four profiles [s] (:func:`recorded_duration`).
 ESC_TIME = 1500.0
+#: Largest gradient [°C/m] below which the water counts as unstratified (nothing to track).
+NO_GRADIENT = 1e-4
+#: Longest default replay of a recorded T(z, t) [s]: longer records (a lake chain over
+#: months) are replayed faster than recorded (:func:`default_time_scale`).
+MAX_SPAN = 86400.0
 
 
 def sensor_gradient_profile(
@@ -158,6 +166,26 @@ def recorded_duration(config: ESCConfig) -> float:
     return float(round(max(2500.0, profiles + ESC_TIME), 1))
 
 
+def default_time_scale(field: Field) -> float:
+    """How much faster than recorded a T(z, t) is replayed by default: its span / 1 day, at least 1.
+
+    A glider log of hours replays in real time; a thermistor chain of 200 days
+    replays 200 times faster (each day in 432 s), so that the vehicle's 30 s
+    dither meets the record's changes in a replay of one simulated day.
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_profiles
+    >>> z = [0.0, 1.0]
+    >>> default_time_scale(field_from_profiles([0, 3600], z, [[20, 19], [21, 19]]))
+    1.0
+    >>> default_time_scale(field_from_profiles([0, 200 * 86400.0], z, [[20, 19], [21, 19]]))
+    200.0
+    """
+    span = float(field.times[-1] - field.times[0])
+    return max(1.0, span / MAX_SPAN)
+
+
 def _local_maxima(z: FloatArray, y: FloatArray, floor: float) -> FloatArray:
     """Depths of the local maxima of ``y`` above ``floor`` (plateaus: their middle)."""
     keep = np.flatnonzero(y >= floor)
@@ -231,15 +259,15 @@ def convergence_note(result: Any) -> str | None:
     settled away from the true maximum.
     """
     m, cfg, s = result.metrics, result.config, result.series
-    if m.t_converge_s is not None:
-        return None
     z, y = sensor_gradient_profile(result.field, cfg.dist, float(s["time"].values[-1]))
     inside = (z >= cfg.z_top) & (z <= cfg.z_bottom)
     g_max = float(np.max(y[inside])) if inside.any() else 0.0
-    if not g_max > 1e-6:
+    if not g_max > NO_GRADIENT:
         return (
             f"no temperature gradient between z_top {cfg.z_top:g} m and z_bottom {cfg.z_bottom:g} m"
         )
+    if m.t_converge_s is not None:
+        return None
     noise = cfg.noise * math.sqrt(2.0) / (2.0 * cfg.dist)
     if noise > 0 and g_max < noise:
         return (

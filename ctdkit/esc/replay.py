@@ -8,6 +8,7 @@ mission phases through the fast kernel and returns the time series as an
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, fields
 from itertools import product
@@ -27,7 +28,7 @@ from ctdkit.esc.environment import (
     field_from_function,
     field_from_profiles,
 )
-from ctdkit.esc.metrics import ESCMetrics, compute_metrics
+from ctdkit.esc.metrics import ESCMetrics, compute_metrics, first_lock, fraction_within
 from ctdkit.esc.mission import (
     STATE_CODES,
     first_reference,
@@ -36,7 +37,14 @@ from ctdkit.esc.mission import (
     transit_reference,
 )
 from ctdkit.esc.plant import Plant
-from ctdkit.esc.recorded import convergence_note, maxima, recorded_config, recorded_duration
+from ctdkit.esc.recorded import (
+    NO_GRADIENT,
+    convergence_note,
+    default_time_scale,
+    maxima,
+    recorded_config,
+    recorded_duration,
+)
 
 __all__ = [
     "ReplayResult",
@@ -44,7 +52,9 @@ __all__ = [
     "field_from_dataset",
     "make_field",
     "replay",
+    "reachable_truth",
     "resolve_defaults",
+    "scaled_field",
 ]
 
 #: Default interval of the stored series [s] (25 001 samples for 2500 s).
@@ -79,6 +89,8 @@ class ReplayResult:
         The mission run.
     start_depth : float or None
         The start depth given (None: the mission's default).
+    time_scale : float
+        How many times faster than recorded a T(z, t) was replayed.
     """
 
     series: xr.Dataset
@@ -88,16 +100,25 @@ class ReplayResult:
     config: ESCConfig
     mission: str = "esc"
     start_depth: float | None = None
+    time_scale: float = 1.0
 
     @property
     def converged(self) -> bool:
-        """True when Ẑ_MAF settled within 0.5 m of the true maximum (``t_converge_s`` is set)."""
-        return self.metrics.t_converge_s is not None
+        """True when Ẑ_MAF settled within 0.5 m of a true maximum (``t_converge_s`` is set).
+
+        Never on a field without a gradient (below 1e-4 °C/m: nothing to track).
+        """
+        return self.metrics.t_converge_s is not None and bool(
+            self.metrics.max_gradient_true > NO_GRADIENT
+        )
 
     def summary(self) -> dict[str, Any]:
         """The numbers of ``ctdkit replay --json``: metrics, maxima, convergence and the config.
 
-        Keys: every :class:`ESCMetrics` field, ``converged``, ``z_true_global``
+        Keys: every :class:`ESCMetrics` field (errors against the moving truth
+        of a time-varying field), ``t_first_lock_s`` (start of the first 30 s
+        with Ẑ_MAF within 1 m of the truth), ``fraction_within_1m`` (of the
+        vehicle, after that lock), ``converged``, ``z_true_global``
         and ``z_true_local`` (the largest maximum of the measured gradient
         within the limits, and the local maximum nearest to the final Ẑ_MAF:
         equal when the tracker holds the global one), ``maximum_held``
@@ -105,11 +126,15 @@ class ReplayResult:
         None), ``mission`` and ``config`` (every ESCConfig parameter, the
         mission, duration and start depth).
         """
-        m = self.metrics
-        t_end = float(self.series["time"].values[-1])
-        z_g, _, z_l, _ = maxima(self.field, self.config, m.z_hat_maf_final, t_end)
+        m, s = self.metrics, self.series
+        t = s["time"].values
+        z_g, _, z_l, _ = maxima(self.field, self.config, m.z_hat_maf_final, float(t[-1]))
+        esc = s["state"].values == STATE_CODES["esc"]
+        lock = first_lock(t[esc], s["z_hat_maf"].values[esc], s["z_true"].values[esc])
         return {
             **m.to_dict(),
+            "t_first_lock_s": lock,
+            "fraction_within_1m": fraction_within(t, s["z"].values, s["z_true"].values, lock),
             "converged": self.converged,
             "z_true_global": z_g,
             "z_true_local": z_l,
@@ -123,6 +148,7 @@ class ReplayResult:
                 "mission": self.mission,
                 "duration": m.duration_s,
                 "start_depth": self.start_depth,
+                "time_scale": self.time_scale,
             },
         }
 
@@ -156,44 +182,37 @@ def field_from_dataset(
 
     * binned cast (dim ``depth``; irregular levels are interpolated linearly
       onto a regular grid of their smallest spacing): used as is (a ``cast`` dim with
-      ``elapsed_time`` or ``time`` per cast gives T(z, t) when ``time_varying``;
-      otherwise the first cast);
+      ``elapsed_time`` or ``time`` per cast gives T(z, t) when ``time_varying``
+      — a thermistor chain, a series of casts; otherwise the first cast);
     * raw cast (dim ``sample``): the first ``leg`` ('down' or 'up') leg, binned
       at ``spacing`` [m]; with ``time_varying`` every leg of
-      :func:`ctdkit.split_legs` becomes a profile at its mid-time.
+      :func:`ctdkit.split_legs` becomes a profile at its mid-time (a glider
+      or AUV yo-yo log; numeric or datetime ``time``).
+
+    Bad records are skipped with one :class:`~ctdkit.exceptions.ImplausibleValueWarning`
+    that counts them: samples with depth and temperature both exactly 0 or a
+    time at the 1970 epoch (placeholders of loggers), profiles (chain times,
+    casts, legs) with fewer than two finite temperatures, and repeated times.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from ctdkit.profile import make_profile
+    >>> z = np.r_[np.linspace(0, 20, 41), np.linspace(20, 0, 41)]
+    >>> t = pd.date_range("2024-06-01", periods=z.size, freq="10s").values
+    >>> ds = make_profile(depth=z, temperature=20 - np.tanh(z - 10), extra={"time": t})
+    >>> field_from_dataset(ds, time_varying=True).times[[0, -1]].tolist()   # legs' mid-times
+    [0.0, 410.0]
     """
-    from ctdkit.profile import bin_average, select_leg, split_legs, vertical_dim
+    from ctdkit.profile import select_leg, vertical_dim
 
     check_choice(leg, "leg", ("down", "up"))
     name = str(ds.attrs.get("profile_name", ds.attrs.get("source_file", "dataset")))
     if vertical_dim(ds) == "depth":
-        z = np.asarray(ds["depth"].values, dtype=float)
-        temp = np.asarray(ds["temperature"].values, dtype=float)
-        step = np.diff(z)
-        if not np.allclose(step, step[0]):  # irregular levels (thermistor chain): regrid
-            grid = np.arange(z[0], z[-1] + step.min() / 2, step.min())
-            rows = np.atleast_2d(temp)
-            temp = np.stack([np.interp(grid, z[np.isfinite(r)], r[np.isfinite(r)]) for r in rows])
-            temp = temp[0] if np.ndim(ds["temperature"].values) == 1 else temp
-            z = grid
-        if temp.ndim == 1:
-            return field_from_profiles([0.0], z, temp[None, :], name=name)
-        if time_varying:
-            times = _cast_times(ds)
-            return field_from_profiles(times, z, temp, name=name)
-        return field_from_profiles([0.0], z, temp[:1], name=name)
+        return _binned_field(ds, name, time_varying)
     if "cast" in ds.dims:
         if time_varying:  # a stack of raw casts: bin each, one profile per cast
-            b = bin_average(ds, spacing, variables=["temperature"])
-            temp = np.asarray(b["temperature"].values, dtype=float)
-            keep = np.isfinite(temp).sum(axis=-1) >= 2
-            times = _cast_times(ds)
-            return field_from_profiles(
-                times[keep],
-                np.asarray(b["depth"].values, float),
-                temp[keep],
-                name=f"{name} ({int(keep.sum())} casts)",
-            )
+            return _stacked_casts_field(ds, name, spacing)
         ds = ds.isel(cast=0)
     if not time_varying:
         one = select_leg(ds, leg)
@@ -203,10 +222,94 @@ def field_from_dataset(
             spacing=spacing,
             name=f"{name} ({leg} leg)",
         )
+    return _yoyo_field(ds, name, spacing)
+
+
+def _warn_skipped(name: str, n: int, what: str) -> None:
+    if n:
+        from ctdkit.exceptions import ImplausibleValueWarning
+
+        warnings.warn(f"{name}: skipped {n} {what}", ImplausibleValueWarning, stacklevel=4)
+
+
+def _good_rows(times: np.ndarray, temp: np.ndarray, name: str) -> np.ndarray:
+    """Indices of the profiles to keep, in time order (≥ 2 finite values, one per time)."""
+    finite = np.isfinite(temp).sum(axis=-1) >= 2
+    ok_t = np.isfinite(times)
+    _warn_skipped(name, int((~finite & ok_t).sum()), "profiles with fewer than 2 finite "
+                  f"temperatures (all-NaN) of {times.size}")  # fmt: skip
+    _warn_skipped(name, int((~ok_t).sum()), "profiles without a valid time (NaT or epoch 1970)")
+    keep = np.flatnonzero(finite & ok_t)
+    keep = keep[np.argsort(times[keep], kind="stable")]
+    dup = np.r_[False, np.diff(times[keep]) <= 0]
+    _warn_skipped(name, int(dup.sum()), "profiles with a repeated time")
+    return keep[~dup]
+
+
+def _binned_field(ds: xr.Dataset, name: str, time_varying: bool) -> Field:
+    z = np.asarray(ds["depth"].values, dtype=float)
+    temp = np.atleast_2d(np.asarray(ds["temperature"].values, dtype=float))
+    if temp.shape[0] > 1 and time_varying:
+        times = _cast_times(ds)
+        keep = _good_rows(times, temp, name)
+        if keep.size == 0:
+            raise ValueError(f"{name}: no profile with 2 finite temperatures and a valid time")
+        times, temp = times[keep] - times[keep[0]], temp[keep]
+    else:
+        temp = temp[:1]
+    step = np.diff(z)
+    if not np.allclose(step, step[0]):  # irregular levels (thermistor chain): regrid
+        grid = np.arange(z[0], z[-1] + step.min() / 2, step.min())
+        rows = []
+        for r in temp:
+            ok = np.isfinite(r)
+            rows.append(
+                np.interp(grid, z[ok], r[ok]) if ok.sum() >= 2 else np.full(grid.size, np.nan)
+            )
+        temp, z = np.stack(rows), grid
+    if temp.shape[0] == 1:
+        return field_from_profiles([0.0], z, temp, name=name)
+    return field_from_profiles(times, z, temp, name=name)
+
+
+def _stacked_casts_field(ds: xr.Dataset, name: str, spacing: float) -> Field:
+    from ctdkit.profile import bin_average
+
+    b = bin_average(ds, spacing, variables=["temperature"])
+    temp = np.asarray(b["temperature"].values, dtype=float)
+    times = _cast_times(ds)
+    keep = _good_rows(times, temp, name)
+    return field_from_profiles(
+        times[keep] - times[keep[0]],
+        np.asarray(b["depth"].values, float),
+        temp[keep],
+        name=f"{name} ({keep.size} casts)",
+    )
+
+
+def _bad_samples(ds: xr.Dataset, t: np.ndarray) -> np.ndarray:
+    """Placeholder records: depth and temperature both exactly 0, or a time at the 1970 epoch."""
+    z = np.asarray(ds["depth"].values, dtype=float)
+    temp = np.asarray(ds["temperature"].values, dtype=float)
+    bad = (z == 0.0) & (temp == 0.0)
+    return bad | ~np.isfinite(t)
+
+
+def _yoyo_field(ds: xr.Dataset, name: str, spacing: float) -> Field:
+    from ctdkit.profile import bin_average, split_legs
+
     if "time" not in ds:
-        raise ValueError(f"time_varying needs a 'time' variable in the cast {name!r}")
-    legs = split_legs(ds)
+        raise ValueError(
+            f"time_varying needs a 'time' variable in the cast {name!r} (numeric seconds or "
+            "datetimes; map a column with --var time=COLUMN)"
+        )
     t = _seconds(ds["time"].values)
+    bad = _bad_samples(ds, t)
+    _warn_skipped(name, int(bad.sum()), "bad records (all-zero, or a time at epoch 1970)")
+    if bad.any():
+        ds = ds.isel(sample=np.flatnonzero(~bad))
+        t = t[~bad]
+    legs = split_legs(ds)
     lab = legs["leg"].values
     n = int(legs.sizes["legs"])
     if n < 1:
@@ -216,6 +319,7 @@ def field_from_dataset(
     start = np.floor(lo / spacing) * spacing
     stop = (np.floor(hi / spacing) + 1) * spacing
     rows, times = [], []
+    grid = np.zeros(0)
     for k in range(n):
         sel = lab == k
         b = bin_average(
@@ -228,36 +332,49 @@ def field_from_dataset(
         rows.append(np.asarray(b["temperature"].values, dtype=float))
         times.append(0.5 * (np.nanmin(t[sel]) + np.nanmax(t[sel])))
         grid = np.asarray(b["depth"].values, dtype=float)
-    times_arr = np.asarray(times) - times[0]
-    return field_from_profiles(times_arr, grid, np.stack(rows), name=f"{name} ({n} legs)")
+    temp, times_arr = np.stack(rows), np.asarray(times)
+    keep = _good_rows(times_arr, temp, name)
+    if keep.size == 0:
+        raise ValueError(f"{name}: no leg with 2 finite binned temperatures")
+    return field_from_profiles(
+        times_arr[keep] - times_arr[keep[0]], grid, temp[keep], name=f"{name} ({keep.size} legs)"
+    )
 
 
 def _seconds(values: np.ndarray) -> np.ndarray:
+    """Times as float seconds: datetimes since the first valid one; 1970-epoch placeholders → NaN.
+
+    Numeric times are taken as seconds; when they look like Unix times (median
+    after 1973) values before 1973 are placeholders (NaN).
+    """
     v = np.asarray(values)
     if np.issubdtype(v.dtype, np.datetime64):
-        return (v - v[np.isfinite(v.astype("datetime64[ns]").astype(float))][0]).astype(
-            "timedelta64[ns]"
-        ).astype(float) / 1e9
-    return v.astype(float)
+        ns = v.astype("datetime64[ns]")
+        bad = np.isnat(ns) | (ns < np.datetime64("1971-01-01"))
+        out = np.full(v.shape, np.nan)
+        if (~bad).any():
+            out[~bad] = (ns[~bad] - ns[~bad][0]).astype("timedelta64[ns]").astype(float) / 1e9
+        return out
+    out = v.astype(float)
+    finite = np.isfinite(out)
+    if finite.any() and np.median(out[finite]) > 1e8:
+        out = np.where(out < 1e8, np.nan, out)
+    return out
 
 
 def _cast_times(ds: xr.Dataset) -> np.ndarray:
+    """Time of each cast [s] (NaN where it has none); the first valid one is the origin."""
     for name in ("elapsed_time", "time"):
         if name in ds.variables and ds[name].dims == ("cast",):
-            t = _seconds(ds[name].values)
-            return t - t[0]
+            return _seconds(ds[name].values)
     if "time" in ds.variables and ds["time"].dims[0] == "cast" and ds["time"].ndim == 2:
         v = ds["time"].values
-        first = np.array(
-            [
-                row[~np.isnat(row)][0]
-                if np.issubdtype(row.dtype, np.datetime64)
-                else row[np.isfinite(row)][0]
-                for row in v
-            ]
-        )
-        t = _seconds(first)
-        return t - t[0]
+        if np.issubdtype(v.dtype, np.datetime64):
+            fill = np.datetime64("NaT")
+            first = np.array([r[~np.isnat(r)][0] if (~np.isnat(r)).any() else fill for r in v])
+        else:
+            first = np.array([r[np.isfinite(r)][0] if np.isfinite(r).any() else np.nan for r in v])
+        return _seconds(first)
     raise ValueError("time_varying needs 'elapsed_time' or 'time' along 'cast' in the Dataset")
 
 
@@ -301,6 +418,7 @@ def replay(
     rng: SeedLike = None,
     record_dt: float = RECORD_DT,
     fast: bool = True,
+    time_scale: float | None = None,
 ) -> ReplayResult:
     """Replay ESC tracking of the maximum gradient through a temperature field.
 
@@ -339,6 +457,11 @@ def replay(
         Interval of the stored series [s] (a multiple of ``config.dt``).
     fast : bool, default True
         Use the compiled kernel (False: the same code interpreted; slow).
+    time_scale : float, optional
+        Replay a time-varying field this many times faster than recorded;
+        default 1, and for a recorded T(z, t) longer than a day its span / 1 day
+        (:func:`~ctdkit.esc.recorded.default_time_scale`).  The duration of
+        a recorded T(z, t) defaults to its (scaled) span, at least 2500 s.
 
     Returns
     -------
@@ -355,9 +478,11 @@ def replay(
         source, base, duration=2500.0 if duration is None else duration, leg=leg,
         time_varying=time_varying,
     )  # fmt: skip
+    field, time_scale = scaled_field(field, time_scale)
     if mission is None and start_depth is not None:
         mission = "esc"  # a start depth given: ESC from there (the thesis's §7.3 runs)
     config, mission, duration = resolve_defaults(field, config, mission, duration)
+    field = reachable_truth(field, config)
     run, profiles = _run_mission(
         field, config, duration, start_depth, mission, rng, record_dt, fast
     )
@@ -370,7 +495,28 @@ def replay(
         config,
         mission,
         start_depth,
+        float(time_scale),
     )
+
+
+def scaled_field(field: Field, time_scale: float | None = None) -> tuple[Field, float]:
+    """``field`` replayed ``time_scale`` times faster (default: 1, a recorded T(z, t) ≤ 1 day/day).
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_profiles
+    >>> f = field_from_profiles([0, 10 * 86400.0], [0.0, 1.0], [[20, 19], [21, 19]])
+    >>> float(scaled_field(f)[0].times[-1]), scaled_field(f)[1]
+    (86400.0, 10.0)
+    """
+    if time_scale is None:
+        time_scale = default_time_scale(field) if field.recorded and field.time_varying else 1.0
+    return field.rescaled(time_scale), float(time_scale)
+
+
+def reachable_truth(field: Field, config: ESCConfig) -> Field:
+    """A recorded field with its truth taken within the mission limits (others unchanged)."""
+    return field.truth_within(config.z_top, config.z_bottom) if field.recorded else field
 
 
 def resolve_defaults(
@@ -381,7 +527,8 @@ def resolve_defaults(
     Synthetic fields: table 6.3, ``'esc'``, 2500 s.  Recorded fields
     (``field.recorded``): :func:`~ctdkit.esc.recorded.recorded_config`,
     ``'profiles-surface-esc'`` and
-    :func:`~ctdkit.esc.recorded.recorded_duration` (2500 s for ``'esc'``).
+    :func:`~ctdkit.esc.recorded.recorded_duration` (2500 s for ``'esc'``;
+    a time-varying record: its span, at least 2500 s).
 
     Examples
     --------
@@ -398,6 +545,8 @@ def resolve_defaults(
         mission = "profiles-surface-esc" if recorded else "esc"
     if duration is None:
         duration = recorded_duration(config) if recorded and mission != "esc" else 2500.0
+        if recorded and field.time_varying:
+            duration = max(2500.0, float(field.times[-1]))
     return config, mission, float(duration)
 
 

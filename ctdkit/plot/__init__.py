@@ -7,7 +7,7 @@ Import explicitly: ``import ctdkit.plot``.
 from __future__ import annotations
 
 from ctdkit.plot._save import save
-from ctdkit.plot.esc import plot_replay
+from ctdkit.plot.esc import plot_replay, plot_section
 from ctdkit.plot.fit import plot_thermocline_fit
 from ctdkit.plot.profile import plot_flags, plot_gradient, plot_gradients
 from ctdkit.plot.reproduce import plot_figure
@@ -20,6 +20,7 @@ __all__: list[str] = [
     "plot_gradient",
     "plot_gradients",
     "plot_replay",
+    "plot_section",
     "plot_sensor_count",
     "plot_spacing_error",
     "plot_spacing_study",

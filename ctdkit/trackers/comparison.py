@@ -21,9 +21,10 @@ import pandas as pd
 from ctdkit._typing import SeedLike
 from ctdkit._validation import check_choice
 from ctdkit.esc import ESCConfig, make_field
+from ctdkit.esc.replay import reachable_truth, scaled_field
 from ctdkit.trackers.base import TRACKERS, Tracker
 from ctdkit.trackers.newton import NewtonESC, ProfiledNewtonESC
-from ctdkit.trackers.simulate import ROW_KEYS, ThesisESC, TrackResult, track
+from ctdkit.trackers.simulate import ROW_KEYS, SAMPLE_DT, ThesisESC, TrackResult, track
 from ctdkit.trackers.yoyo import (
     AverageGradientBandTracker,
     GradientThresholdTracker,
@@ -114,12 +115,14 @@ def compare_trackers(
     trackers: Sequence[str] = TRACKERS,
     config: ESCConfig | None = None,
     *,
-    duration: float = 2500.0,
+    duration: float | None = None,
     start_depth: float | None = None,
     leg: str = "down",
     time_varying: bool = False,
     rng: SeedLike = 0,
     options: Mapping[str, Mapping[str, Any]] | None = None,
+    time_scale: float | None = None,
+    sample_dt: float = SAMPLE_DT,
 ) -> Comparison:
     """Run each tracker on ``source`` from the same start and collect the metrics.
 
@@ -132,13 +135,19 @@ def compare_trackers(
     config : ESCConfig, optional
         Vehicle, sensors, limits, step and the thesis ESC's parameters
         (default table 6.3).
-    duration : float, default 2500
-        Simulated time [s].
+    duration : float, optional
+        Simulated time [s]; default 2500, and the (scaled) span of a recorded
+        T(z, t) (at least 2500 s).
     start_depth : float, optional
         Start depth [m]; default 5 m above the true max-gradient depth
         (:func:`default_start`).
     leg, time_varying
         How to read a Dataset ``source``.
+    time_scale : float, optional
+        Replay a recorded T(z, t) this many times faster (default: at most
+        one day of replay, :func:`ctdkit.esc.replay.scaled_field`).
+    sample_dt : float, default 0.1
+        Interval between two tracker updates [s] (:func:`track`).
     rng : int or Generator, default 0
         Seed of the sensor noise (the same for every tracker).
     options : mapping, optional
@@ -160,14 +169,21 @@ def compare_trackers(
         raise ValueError("trackers must name at least one tracker; found none")
     for name in names:
         check_choice(name, "tracker", TRACKERS)
-    kw = {"duration": duration, "leg": leg, "time_varying": time_varying}
-    field = make_field(source, config, **kw)
+    kw = {"duration": 2500.0 if duration is None else duration}
+    field = make_field(source, config, leg=leg, time_varying=time_varying, **kw)
+    field = reachable_truth(scaled_field(field, time_scale)[0], config)
+    if duration is None:
+        duration = 2500.0
+        if field.recorded and field.time_varying:
+            duration = max(duration, float(field.times[-1]))
     z0 = default_start(field, config) if start_depth is None else float(start_depth)
     options = options or {}
     results = {}
     for name in names:
         trk = make_tracker(name, config, **dict(options.get(name, {})))
-        results[name] = track(field, trk, config, duration=duration, start_depth=z0, rng=rng)
+        results[name] = track(
+            field, trk, config, duration=duration, start_depth=z0, rng=rng, sample_dt=sample_dt
+        )
     return Comparison(results, z0)
 
 

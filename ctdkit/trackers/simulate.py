@@ -32,9 +32,10 @@ import xarray as xr
 
 from ctdkit._typing import SeedLike
 from ctdkit.esc import ESCConfig, ESCController, Field, make_field
-from ctdkit.esc.metrics import compute_metrics
+from ctdkit.esc.metrics import LOCK_TIME, compute_metrics, first_lock, fraction_within
 from ctdkit.esc.mission import STATE_CODES
 from ctdkit.esc.plant import Y_NEXT, Plant
+from ctdkit.esc.replay import reachable_truth, scaled_field
 from ctdkit.trackers.base import Tracker
 
 __all__ = [
@@ -50,9 +51,6 @@ __all__ = [
 
 #: Default interval between two calls of a tracker's ``step`` [s] (10 Hz sensors).
 SAMPLE_DT = 0.1
-#: A tracker has *locked* once its estimate stayed within 1 m of the true
-#: max-gradient depth for this long [s] (one thesis perturbation period).
-LOCK_TIME = 30.0
 ESC_CODE = STATE_CODES["esc"]
 
 #: Keys of one comparison row (``ctdkit compare --json``), in order.
@@ -196,6 +194,7 @@ def track(
     rng: SeedLike = None,
     record_dt: float = 0.1,
     sample_dt: float = SAMPLE_DT,
+    time_scale: float | None = None,
 ) -> TrackResult:
     """Run ``tracker`` in closed loop with the ESC replay's vehicle, sensors and field.
 
@@ -225,6 +224,11 @@ def track(
         reference ramped linearly to the tracker's new reference.  The thesis
         ESC (:class:`ThesisESC`) runs its compiled update at every step
         ``config.dt`` instead, exactly as :func:`ctdkit.esc.replay`.
+    time_scale : float, optional
+        Replay a recorded T(z, t) this many times faster
+        (:func:`ctdkit.esc.replay.scaled_field`; default: at most one day of
+        replay).  A recorded field is judged against the maximum within the
+        limits ``[z_top, z_bottom]``.
 
     Returns
     -------
@@ -246,6 +250,7 @@ def track(
     if not (math.isfinite(sample_dt) and sample_dt > 0):
         raise ValueError(f"sample_dt must be > 0 [s]; found {sample_dt!r}")
     field = make_field(source, config, duration=duration, leg=leg, time_varying=time_varying)
+    field = reachable_truth(scaled_field(field, time_scale)[0], config)
     dt = config.dt
     n = int(round(duration / dt))
     stride = max(1, int(round(record_dt / dt)))
@@ -333,29 +338,6 @@ def track(
     return TrackResult(series, metrics, field)
 
 
-def first_lock(
-    time: np.ndarray, estimate: np.ndarray, z_true: np.ndarray, hold: float = LOCK_TIME
-) -> float | None:
-    """Start of the first stretch of ``hold`` [s] with abs(estimate − z_true) ≤ 1 m (None: never).
-
-    Examples
-    --------
-    >>> t = np.arange(0.0, 100.0)
-    >>> first_lock(t, np.where(t < 20, 5.0, 0.5), np.zeros_like(t))
-    20.0
-    """
-    ok = np.abs(np.asarray(estimate) - np.asarray(z_true)) <= 1.0
-    ok &= np.isfinite(estimate)
-    if not ok.any():
-        return None
-    d = np.diff(np.concatenate([[0], ok.astype(np.int8), [0]]))
-    starts, ends = np.flatnonzero(d == 1), np.flatnonzero(d == -1) - 1
-    long = (time[ends] - time[starts] >= hold) | (ends == time.size - 1) & (
-        time[-1] - time[starts] >= min(hold, 0.5 * (time[-1] - time[0]))
-    )
-    return float(time[starts[long][0]]) if long.any() else None
-
-
 def _metrics(
     name: str,
     time: np.ndarray,
@@ -390,10 +372,7 @@ def _metrics(
     else:
         rms = math.nan
     lock = first_lock(time, est, z_true)
-    within = None
-    if lock is not None:
-        after = time >= lock
-        within = float(np.mean(np.abs(z[after] - z_true[after]) <= 1.0))
+    within = fraction_within(time, z, z_true, lock)
     return TrackMetrics(
         tracker=name,
         t_converge_s=base.t_converge_s,
