@@ -69,8 +69,10 @@ class ESCConfig:
         Number of T100 thrusters sharing the vertical force equally in the
         energy model (each gives F/n; power n·P₁(F/n)).  The default 1 is the
         thesis's model (fig. 6.29: the whole controller force through one
-        fitted T100 curve), which reproduces table 6.2; 4 counts the idle
-        draw of all four thrusters (see :mod:`ctdkit.esc.energy`).
+        fitted T100 curve); with sensor noise σ ≈ 0.0045 °C it gives the three
+        table 6.2 energies within 15 % (+10 / −12 / −14 %; noise-free −44 /
+        −33 / −15 %); 4 counts the idle draw of all four thrusters (see
+        :mod:`ctdkit.esc.energy`).
 
     Examples
     --------

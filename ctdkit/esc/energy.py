@@ -15,10 +15,43 @@ direction (forward for a downward force F > 0, reverse for F < 0), so the
 vehicle draws ``P(F) = n·P_1(F/n)``.  Energy is ``E = ∫ P(F(t)) dt``.
 
 The default ``n = 1`` (``ESCConfig.thrusters``) is the thesis's model
-(fig. 6.29: the controller force goes through one fitted T100 curve) and
-reproduces table 6.2 (E(10 s)/E(30 s) ≈ 6.6 vs 5.1 in the thesis).  With
+(fig. 6.29: the controller force goes through one fitted T100 curve).  With
 ``n = 4`` the idle draw of four thrusters (4·c₀ ≈ 0.5–4.6 W, from the fit's
-intercepts) dominates slow missions and the ratio drops to ≈ 2.9.
+intercepts) dominates slow missions.
+
+**Table 6.2** (2500 s on the eq. 6.2 parabola, table 6.3 otherwise, Δt = 1 ms;
+thesis 4011 / 5851 / 29920 J at T = 90 / 30 / 10 s, 56 / 131 / 385 crossings).
+Measured with this curve (:func:`table_6_2`; crossings 56 / 131 / 384 in every
+case, energies the same to < 0.1 % for seeds 0–2):
+
+=====================================  ===========================  =====================
+model                                   E(90 s) / E(30 s) / E(10 s)   deviation from thesis
+=====================================  ===========================  =====================
+this cubic, no sensor noise             2266 / 3896 / 25325 J        −44 / −33 / −15 %
+this cubic, σ = 0.004 °C per sensor     4106 / 4896 / 25540 J        +2 / −16 / −15 %
+this cubic, σ = 0.0045 °C (default of   4401 / 5141 / 25598 J        +10 / −12 / −14 %
+:func:`table_6_2`)
+chart linearly interpolated, σ = 0      2792 / 4967 / 24634 J        −30 / −15 / −18 %
+chart linearly interpolated, σ = 0.004  4976 / 5816 / 24915 J        +24 / −1 / −17 %
+cubic through the chart's zero-thrust   3805 / 4630 / 25556 J        −5 / −21 / −15 %
+power (0.48 W), σ = 0.004
+=====================================  ===========================  =====================
+
+The thesis's final scheme adds sensor noise (§6.8) without giving σ; noise
+makes the controller force jitter, which costs energy mostly in the slow
+missions.  With this curve all three energies are within 15 % of the thesis
+for σ between 0.0042 and 0.0048 °C (+5…+14 / −15…−10 / −14.6…−14.3 %), and
+for no other σ.  E(10 s) is the binding figure: it is set by the ≈ 3 N rms
+force of the 10 s dither itself, which no noise level changes much, and every
+curve consistent with the published chart (the cubic, the chart interpolated,
+a cubic through the chart's idle power) gives 13.7–18 % less than the thesis
+(σ from 0 to 0.006 °C).  The thesis's three energies are reproduced to 0.4 %
+by 1.13 × (this curve's noise-free energy) + 0.58 W × 2500 s, i.e. a power
+curve 13 % above the chart plus a 0.58 W constant draw; a curve 13 % above
+the published chart is not consistent with it, so the remaining −14 % at
+T = 10 s is the model's known limit.  A single polynomial in signed thrust
+(degree 2–4, fitted to both directions at once) overshoots the idle power by
+14–23 W and gives +250…+480 % at T = 90 s.
 
 The coefficients are computed by ``datasets/fit_t100.py`` (which calls
 :func:`fit_power_curve`) and stored in :data:`T100_FORWARD` and
@@ -37,6 +70,7 @@ from ctdkit._validation import as_float_array, check_same_shape
 
 __all__ = [
     "N_THRUSTERS",
+    "TABLE_6_2_NOISE",
     "T100_FORWARD",
     "T100_MAX_THRUST",
     "T100_REVERSE",
@@ -45,7 +79,12 @@ __all__ = [
     "fit_t100",
     "load_t100_table",
     "power",
+    "table_6_2",
 ]
+
+#: Sensor noise [°C per sensor] with which this curve gives all three table 6.2
+#: energies within 15 % of the thesis (the middle of 0.0042–0.0048; see the module notes).
+TABLE_6_2_NOISE = 0.0045
 
 #: Number of thrusters sharing the vertical force.
 N_THRUSTERS = 4
@@ -160,3 +199,57 @@ def energy(time: ArrayLike, force: ArrayLike, thrusters: int = 1) -> float:
     p = power(force, thrusters)
     check_same_shape(time=t, power=p)
     return float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(t)))
+
+
+def table_6_2(
+    noise: float = TABLE_6_2_NOISE,
+    *,
+    periods: tuple[float, ...] = (90.0, 30.0, 10.0),
+    rng: int = 0,
+    dt: float = 1e-3,
+) -> list[dict[str, float]]:
+    """Replay thesis table 6.2: energy and crossings for each perturbation period.
+
+    Table 6.3 parameters on the eq. 6.2 parabola for 2500 s with ω = 2π/T and
+    Gaussian sensor noise ``noise`` [°C per sensor] (the thesis adds noise in
+    its final scheme, §6.8, without giving σ; see the module notes for the
+    figures at other σ).
+
+    Parameters
+    ----------
+    noise : float, default TABLE_6_2_NOISE (0.0045 °C)
+        Sensor noise σ [°C].
+    periods : tuple of float, default (90, 30, 10)
+        Perturbation periods T [s].
+    rng : int, default 0
+        Seed of the noise.
+    dt : float, default 1e-3
+        Simulation step [s] (the thesis's).
+
+    Returns
+    -------
+    list of dict
+        One row per period: ``T_s``, ``omega``, ``energy_J``, ``crossings``.
+
+    Examples
+    --------
+    >>> rows = table_6_2(periods=(30.0,), dt=1e-2)
+    >>> rows[0]["crossings"], 4800 < rows[0]["energy_J"] < 5500
+    (131, True)
+    """
+    from ctdkit.esc.config import ESCConfig
+    from ctdkit.esc.replay import replay
+
+    rows = []
+    for period in periods:
+        cfg = ESCConfig(omega=2 * np.pi / period, noise=float(noise), dt=dt)
+        m = replay("thesis-parabola", cfg, duration=2500.0, record_dt=1.0, rng=rng).metrics
+        rows.append(
+            {
+                "T_s": float(period),
+                "omega": float(cfg.omega),
+                "energy_J": m.energy_J,
+                "crossings": m.crossings,
+            }
+        )
+    return rows
