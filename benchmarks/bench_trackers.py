@@ -5,7 +5,9 @@ Run on demand from the repository root (takes several minutes)::
     python benchmarks/bench_trackers.py [--duration 2500] [--dt 0.01] [--quick]
 
 Writes ``docs/user/trackers_suite.csv`` (the table of docs/user/70_trackers.rst),
-``docs/user/trackers_goal.csv`` and the figures ``docs/_static/trackers_*.png``,
+``docs/user/trackers_goal.csv``, ``docs/user/trackers_recorded.csv`` (recorded
+T(z, t): the lake chain and glider logs; ``--recorded`` runs only that) and the
+figures ``docs/_static/trackers_*.png``,
 and prints everything.  Real casts are taken from ``../shared/data`` when found.
 """
 
@@ -76,6 +78,75 @@ def real_fields(data: Path | None, cfg: ESCConfig) -> list[tuple[str, object, ES
             field = field_from_dataset(read(data / rel))
         out.append((label, field, cfg.replace(z_bottom=float(field.depth[-1]))))
     return out
+
+
+#: Recorded T(z, t) fields of ../shared/data for the moving-thermocline comparison.
+RECORDED = (
+    ("lake/Sparkling.daily.wtr", "Sparkling Lake chain"),
+    ("glider/dfo-eva035-20190718.nc", "SeaExplorer dfo-eva035"),
+    ("glider/voto_nrt.nc", "SeaExplorer voto (Baltic)"),
+    ("glider/p5420304.nc", "Seaglider SG542 dive"),
+    ("zoo/glider/oceglider_ga_538-20151124T1730-delayed.nc", "Slocum ga_538"),
+    ("zoo/glider/seagliderOG1_p0050003_20080606.nc", "Seaglider sg005 dive"),
+)
+
+
+def recorded(cfg: ESCConfig, data: Path | None) -> pd.DataFrame:
+    """Every tracker on the recorded T(z, t) fields (chain, glider logs); table + figure."""
+    import warnings
+
+    from ctdkit.esc.recorded import recorded_config
+    from ctdkit.esc.replay import scaled_field
+    from ctdkit.io import read
+
+    if data is None:
+        print("../shared/data not found: no recorded fields")
+        return pd.DataFrame()
+    rows, runs = [], {}
+    for rel, label in RECORDED:
+        t0 = time.perf_counter()
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            field = field_from_dataset(read(data / rel), time_varying=True)
+        fcfg = recorded_config(field, cfg)
+        scaled, scale = scaled_field(field)
+        c = compare(scaled, TRACKERS, fcfg, time_scale=1.0)
+        runs[label] = c
+        span = float(scaled.times[-1])
+        for r in c.rows():
+            rows.append({"field": label, "time_scale": round(scale, 2), "span_s": round(span),
+                         "z_bottom": fcfg.z_bottom, **r})  # fmt: skip
+        print(f"{label}: {time.perf_counter() - t0:.0f} s")
+    df = rounded(pd.DataFrame(rows))
+    df.to_csv(DOCS / "user" / "trackers_recorded.csv", index=False)
+    print(to_markdown(df))
+    static = DOCS / "_static"
+    fields = list(runs)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    width = 0.8 / len(TRACKERS)
+    x = np.arange(len(fields))
+    for i, name in enumerate(TRACKERS):
+        sub = df[df["tracker"] == name].set_index("field").reindex(fields)
+        axes[0].bar(x + i * width, sub["fraction_within_1m"].fillna(0.0), width, label=name)
+        axes[1].bar(x + i * width, sub["energy_J"] / sub["span_s"], width, label=name)
+    for ax in axes:
+        ax.set_xticks(x + 0.4 - width / 2, fields, rotation=30, ha="right", fontsize="small")
+    axes[0].axhline(0.9, color="k", ls=":", lw=1)
+    axes[0].set(ylabel="fraction of time within 1 m (after first lock)", ylim=(0, 1))
+    axes[1].set(ylabel="mean thruster power [W]")
+    axes[1].legend(fontsize="small", ncol=2)
+    fig.savefig(static / "trackers_recorded.png", dpi=80)
+    plt.close(fig)
+    lake = runs.get("Sparkling Lake chain")
+    if lake is not None:
+        sub = {k: v for k, v in lake.results.items() if k in ("esc", "esc-newton", "peak")}
+        fig, ax = plt.subplots(figsize=(10, 4.2), layout="constrained")
+        plot_tracks(sub, ax=ax, variable="estimate")
+        ax.set_xlabel("replay time [s] (199 days replayed 199× faster)")
+        fig.savefig(static / "trackers_lake_chain.png", dpi=80)
+        plt.close(fig)
+    print("wrote docs/user/trackers_recorded.csv, docs/_static/trackers_recorded.png")
+    return df
 
 
 def suite(cfg: ESCConfig, duration: float, data: Path | None) -> pd.DataFrame:
@@ -174,15 +245,20 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=2500.0)
     ap.add_argument("--dt", type=float, default=0.01)
     ap.add_argument("--quick", action="store_true", help="only the goal sweep and speed")
+    ap.add_argument("--recorded", action="store_true", help="only the recorded T(z, t) comparison")
     args = ap.parse_args()
     cfg = ESCConfig(dt=args.dt)
     data = shared_data()
+    if args.recorded:
+        recorded(cfg, data)
+        return
     speed(cfg)
     goal_sweep(cfg, 600.0)
     if args.quick:
         return
     figures(cfg, data)
     suite(cfg, args.duration, data)
+    recorded(cfg, data)
 
 
 if __name__ == "__main__":

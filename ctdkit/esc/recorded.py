@@ -155,15 +155,18 @@ def recorded_config(field: Field, config: ESCConfig | None = None, **changes: An
 
 
 def recorded_duration(config: ESCConfig) -> float:
-    """Default time of a profile-first mission [s]: four profiles + 1500 s of ESC (≥ 2500 s).
+    """Default time of a profile-first mission [s]: four profiles, the transit, 1500 s of ESC.
+
+    The transit to the first ESC reference is counted at its longest (the
+    whole range); at least 2500 s.
 
     Examples
     --------
     >>> recorded_duration(ESCConfig(z_bottom=100.0))
-    3089.2
+    3486.5
     """
-    profiles = 4 * (config.z_bottom - config.z_top) / config.profile_speed
-    return float(round(max(2500.0, profiles + ESC_TIME), 1))
+    legs = 5 * (config.z_bottom - config.z_top) / config.profile_speed
+    return float(round(max(2500.0, legs + ESC_TIME), 1))
 
 
 def default_time_scale(field: Field) -> float:
