@@ -42,7 +42,12 @@ def register(sub: Any) -> None:
         metavar="NAME",
         help=f"trackers to run (default all: {', '.join(TRACKERS)})",
     )
-    p.add_argument("--duration", type=float, default=2500.0, metavar="S", help="simulated time [s]")
+    p.add_argument(
+        "--duration",
+        type=float,
+        metavar="S",
+        help="simulated time [s] (2500; a recorded T(z, t): its span, at most one replay day)",
+    )
     p.add_argument(
         "--start-depth",
         type=float,
@@ -55,7 +60,8 @@ def register(sub: Any) -> None:
         "--z-bottom",
         type=float,
         metavar="M",
-        help="deepest allowed depth [m] (default 30 for built-ins, deepest bin of FILE)",
+        help="deepest allowed depth [m] (default 30 for built-ins; FILE: the data's useful "
+        "range, 10 m below the deepest gradient of 20%% of the maximum, at least 30 m)",
     )
     p.add_argument("--A1", dest="a1", type=float, help="thesis ESC demodulation amplitude A1")
     p.add_argument("--A2", dest="a2", type=float, help="thesis ESC perturbation amplitude A2 [m]")
@@ -109,13 +115,13 @@ def _run_suite(args: argparse.Namespace) -> int:
 
     if args.file or args.profile:
         raise ValueError("--suite takes its files after --suite, not FILE or --profile")
-    df = compare_suite(
-        trackers=args.trackers, config=esc_config(args), duration=args.duration, rng=args.seed
-    )
+    duration = 2500.0 if args.duration is None else args.duration
+    df = compare_suite(trackers=args.trackers, config=esc_config(args), duration=duration,
+                       rng=args.seed)  # fmt: skip
     rows = df.to_dict("records")
     for path in args.suite:
         field, cfg = recorded_field(_read(path, args), args)
-        c = compare(field, args.trackers, cfg, duration=args.duration, rng=args.seed)
+        c = compare(field, args.trackers, cfg, duration=duration, rng=args.seed)
         rows += [{"profile": Path(path).name, "start_depth": c.start_depth, **r} for r in c.rows()]
     table = suite_table(rows)
     if args.json:
@@ -156,6 +162,11 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(rows)
         return 0
-    print(f"start depth {result.start_depth:.2f} m, {args.duration:g} s")
+    first = next(iter(result.results.values()))
+    span = float(first.series["time"].values[-1])
+    print(
+        f"start depth {result.start_depth:.2f} m, {span:.0f} s at dt = {config.dt:g} s, "
+        f"limits {config.z_top:g}-{config.z_bottom:g} m, field {first.series.attrs['field']}"
+    )
     print(to_markdown(suite_table(rows)))
     return 0

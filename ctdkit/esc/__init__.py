@@ -23,7 +23,16 @@ from ctdkit.esc.environment import (
 )
 from ctdkit.esc.metrics import ESCMetrics
 from ctdkit.esc.plant import Plant
-from ctdkit.esc.replay import ReplayResult, batch_replay, field_from_dataset, make_field, replay
+from ctdkit.esc.replay import (
+    ReplayResult,
+    batch_replay,
+    field_from_dataset,
+    make_field,
+    reachable_truth,
+    replay,
+    resolve_defaults,
+    scaled_field,
+)
 from ctdkit.esc.sensors import sensor_gradient
 from ctdkit.esc.vehicle import VehicleModel, closed_loop_phase
 
@@ -47,6 +56,9 @@ __all__ = [
     "highpass_response",
     "make_field",
     "power",
+    "reachable_truth",
     "replay",
+    "resolve_defaults",
+    "scaled_field",
     "sensor_gradient",
 ]
