@@ -246,6 +246,7 @@ def main() -> None:
     ap.add_argument("--dt", type=float, default=0.01)
     ap.add_argument("--quick", action="store_true", help="only the goal sweep and speed")
     ap.add_argument("--recorded", action="store_true", help="only the recorded T(z, t) comparison")
+    ap.add_argument("--no-recorded", action="store_true", help="skip the recorded comparison")
     args = ap.parse_args()
     cfg = ESCConfig(dt=args.dt)
     data = shared_data()
@@ -258,7 +259,8 @@ def main() -> None:
         return
     figures(cfg, data)
     suite(cfg, args.duration, data)
-    recorded(cfg, data)
+    if not args.no_recorded:
+        recorded(cfg, data)
 
 
 if __name__ == "__main__":

@@ -89,6 +89,7 @@ __all__ = [
     "clean",
     "compare",
     "compare_suite",
+    "compare_trackers",
     "Comparison",
     "CtdkitError",
     "CtdkitWarning",
@@ -171,6 +172,7 @@ _TRACKER_NAMES = (
     "TrackResult",
     "compare",
     "compare_suite",
+    "compare_trackers",
     "make_tracker",
     "track",
 )

@@ -118,7 +118,7 @@ def _run_suite(args: argparse.Namespace) -> int:
     duration = 2500.0 if args.duration is None else args.duration
     df = compare_suite(trackers=args.trackers, config=esc_config(args), duration=duration,
                        rng=args.seed)  # fmt: skip
-    rows = df.to_dict("records")
+    rows: list[dict[str, Any]] = [{str(k): v for k, v in r.items()} for r in df.to_dict("records")]
     for path in args.suite:
         field, cfg = recorded_field(_read(path, args), args)
         c = compare(field, args.trackers, cfg, duration=duration, rng=args.seed)

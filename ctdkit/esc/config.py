@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, replace
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -165,7 +165,7 @@ class ESCConfig:
         o = sensor_offsets(self.n_sensors, 2 * self.dist) - self.dist
         return np.stack([o, slope_weights(o)])
 
-    def replace(self, **changes: object) -> ESCConfig:
+    def replace(self, **changes: Any) -> ESCConfig:
         """A copy with ``changes`` applied (validated)."""
         return replace(self, **changes)
 

@@ -96,7 +96,7 @@ class Field:
     @property
     def depth(self) -> FloatArray:
         """Depth grid [m]."""
-        return self.z0 + self.dz * np.arange(self.temperature.shape[1])
+        return np.asarray(self.z0 + self.dz * np.arange(self.temperature.shape[1]), np.float64)
 
     @property
     def time_varying(self) -> bool:
@@ -182,7 +182,7 @@ def _grid(z_range: tuple[float, float], dz: float) -> FloatArray:
     if not hi > lo:
         raise ValueError(f"z_range must be (shallow, deep) with deep > shallow; found {z_range}")
     n = int(np.ceil((hi - lo) / dz - 1e-9)) + 1
-    return lo + dz * np.arange(n)
+    return np.asarray(lo + dz * np.arange(n), dtype=np.float64)
 
 
 def _table_truth(z: FloatArray, temperature: FloatArray) -> tuple[FloatArray, FloatArray]:

@@ -215,7 +215,7 @@ def field_from_dataset(
             return _stacked_casts_field(ds, name, spacing)
         ds = ds.isel(cast=0)
     if not time_varying:
-        one = select_leg(ds, leg)
+        one = select_leg(ds, "down" if leg == "down" else "up")
         return field_from_cast(
             one["depth"].values,
             one["temperature"].values,
@@ -481,10 +481,10 @@ def replay(
     field, time_scale = scaled_field(field, time_scale)
     if mission is None and start_depth is not None:
         mission = "esc"  # a start depth given: ESC from there (the thesis's §7.3 runs)
-    config, mission, duration = resolve_defaults(field, config, mission, duration)
+    config, mission_name, duration = resolve_defaults(field, config, mission, duration)
     field = reachable_truth(field, config)
     run, profiles = _run_mission(
-        field, config, duration, start_depth, mission, rng, record_dt, fast
+        field, config, duration, start_depth, mission_name, rng, record_dt, fast
     )
     series = _series(run.out[:, : run.row], field, config)
     return ReplayResult(
@@ -493,7 +493,7 @@ def replay(
         profiles,
         field,
         config,
-        mission,
+        mission_name,
         start_depth,
         float(time_scale),
     )

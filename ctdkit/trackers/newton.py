@@ -279,7 +279,9 @@ class ProfiledNewtonESC(Tracker):
         if self.mode == "profile":
             ref = self.profile.step(t, z, y)
             if self.profile.done:
-                peak = self.profile.result.peak()[0]
+                result = self.profile.result
+                assert result is not None  # done
+                peak = result.peak()[0]
                 lo, hi = self.z_top + self.newton.a2, self.z_bottom - self.newton.a2
                 self.estimate = peak
                 self.ramp.go(min(max(peak, lo), hi) if math.isfinite(peak) else (lo + hi) / 2)

@@ -77,6 +77,11 @@ class _YoYoTracker(Tracker):
         """Process one sample of the yo-yo (may call :meth:`_turn`)."""
         raise NotImplementedError
 
+    def _reference(self) -> float:
+        """The reference gradient g_ref [°C/m] (known once the first profile is done)."""
+        assert self._g is not None, "g_ref is set by the first profile"
+        return self._g
+
     # -- machinery ----------------------------------------------------------
     def reset(self, t: float, z: float) -> None:  # noqa: D102
         self.estimate = math.nan
@@ -120,6 +125,7 @@ class _YoYoTracker(Tracker):
             zref = self.profile.step(t, z, y)
             if self.profile.done:
                 first = self.profile.result
+                assert first is not None  # done
                 peak_z, peak_g = first.peak()
                 self.estimate = peak_z
                 if self._g is None:
@@ -236,8 +242,8 @@ class GradientThresholdTracker(_YoYoTracker):
         done = self.bins.add(z, y)
         if done is not None:
             z_bin, g_bin = done
-            thr_exit = (self.thr_bot if down else self.thr_top) * self._g
-            if g_bin > self.thr_tc * self._g:
+            thr_exit = (self.thr_bot if down else self.thr_top) * self._reference()
+            if g_bin > self.thr_tc * self._reference():
                 self._detected, self._exit = True, None
             elif self._detected and g_bin < thr_exit:
                 if self._exit is None:
@@ -327,7 +333,7 @@ class PeakGradientTracker(_YoYoTracker):
     def _bounds(self, leg: BinnedLeg) -> tuple[float, float]:
         """Next turning depths from a leg's binned gradient."""
         peak_z, peak_g = leg.peak()
-        if not peak_g >= self.g_min * self._g:
+        if not peak_g >= self.g_min * self._reference():
             return self.z_top, self.z_bottom
         self.estimate = peak_z
         top, bottom = leg.layer(self.fraction * peak_g, self.bin_size / 2)
@@ -420,6 +426,7 @@ class AverageGradientBandTracker(_YoYoTracker):
         return True
 
     def _begin(self, t: float, z: float, first: BinnedLeg | None) -> None:
+        assert first is not None  # the band tracker always starts with a profile
         self._mean = float(first.gradient.mean()) if first.size else math.inf
         top, bottom = first.layer(self._mean, self.bin_size / 2)
         if not bottom - top >= self.min_band:
