@@ -24,18 +24,20 @@ thesis 4011 / 5851 / 29920 J at T = 90 / 30 / 10 s, 56 / 131 / 385 crossings).
 Measured with this curve (:func:`table_6_2`; crossings 56 / 131 / 384 in every
 case, energies the same to < 0.1 % for seeds 0–2):
 
-=====================================  ===========================  =====================
-model                                   E(90 s) / E(30 s) / E(10 s)   deviation from thesis
-=====================================  ===========================  =====================
-this cubic, no sensor noise             2266 / 3896 / 25325 J        −44 / −33 / −15 %
-this cubic, σ = 0.004 °C per sensor     4106 / 4896 / 25540 J        +2 / −16 / −15 %
-this cubic, σ = 0.0045 °C (default of   4401 / 5141 / 25598 J        +10 / −12 / −14 %
-:func:`table_6_2`)
-chart linearly interpolated, σ = 0      2792 / 4967 / 24634 J        −30 / −15 / −18 %
-chart linearly interpolated, σ = 0.004  4976 / 5816 / 24915 J        +24 / −1 / −17 %
-cubic through the chart's zero-thrust   3805 / 4630 / 25556 J        −5 / −21 / −15 %
-power (0.48 W), σ = 0.004
-=====================================  ===========================  =====================
+===================================  =====================  ===================
+model                                E(90 / 30 / 10 s) [J]  vs thesis [%]
+===================================  =====================  ===================
+this cubic, σ = 0                    2266 / 3896 / 25325    −44 / −33 / −15
+this cubic, σ = 0.004 °C             4106 / 4896 / 25540    +2 / −16 / −15
+this cubic, σ = 0.0045 °C            4401 / 5141 / 25598    +10 / −12 / −14
+chart interpolated, σ = 0            2792 / 4967 / 24634    −30 / −15 / −18
+chart interpolated, σ = 0.004 °C     4976 / 5816 / 24915    +24 / −1 / −17
+cubic via 0.48 W idle, σ = 0.004 °C  3805 / 4630 / 25556    −5 / −21 / −15
+===================================  =====================  ===================
+
+(σ per sensor; 0.0045 °C is the default of :func:`table_6_2`; "chart
+interpolated": the T100 table linearly interpolated; "cubic via 0.48 W idle":
+a cubic per direction through the chart's mean zero-thrust power.)
 
 The thesis's final scheme adds sensor noise (§6.8) without giving σ; noise
 makes the controller force jitter, which costs energy mostly in the slow
