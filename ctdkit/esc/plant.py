@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit._numba import _numba, jit
+from ctdkit._numba import jit, njit
 from ctdkit._typing import FloatArray, SeedLike
 from ctdkit._validation import make_rng
 from ctdkit.esc.config import ESCConfig
@@ -48,7 +48,13 @@ __all__ = [
     "simulate",
 ]
 
-HAVE_NUMBA = _numba() is not None
+
+def _probe() -> None:  # pragma: no cover - only compiled lazily, never called
+    return None
+
+
+#: True when the kernel is compiled (numba installed and not disabled).
+HAVE_NUMBA = njit(_probe) is not None
 
 # Named slots of the parameter vector (compile-time constants in the kernel).
 OMEGA, PHI, KZETA, A1, A2, ZTOP, ZBOT, HPDECAY, HPGAIN, OMEGAH = range(10)
