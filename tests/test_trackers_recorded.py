@@ -59,3 +59,17 @@ def test_cli_compare_chain(shared_data, capsys):
     rows = json.loads(out)
     assert status == 0 and [r["tracker"] for r in rows] == ["esc", "esc-newton"]
     assert all("t_first_lock_s" in r and "fraction_within_1m" in r for r in rows)
+
+
+def test_rescan_repeats_the_local_traverse():
+    from ctdkit.trackers import make_tracker, track
+
+    cfg = ESCConfig(dt=0.02)
+    plain = track("gaussian", make_tracker("esc-scan", cfg), cfg, duration=300.0, start_depth=12.0)
+    again = track("gaussian", make_tracker("esc-scan", cfg, rescan=100.0), cfg, duration=300.0,
+                  start_depth=12.0)  # fmt: skip
+    late = slice(150.0, None)
+    # without rescan the reference only dithers (±0.6 m); with it a second ±6 m traverse
+    assert float(np.ptp(plain.series["zref"].sel(time=late).values)) < 1.5
+    assert float(np.ptp(again.series["zref"].sel(time=late).values)) > 8.0
+    assert abs(again.metrics.estimate_final - 15.0) < 0.3

@@ -229,6 +229,9 @@ class ProfiledNewtonESC(Tracker):
         Arrival tolerance at the limits and at the start depth [m].
     z_top, z_bottom : float, default 0.675, 30
         Limits [m].
+    rescan : float, optional
+        Repeat the traverse this long [s] after each hand-over to Newton ESC
+        (for moving fields whose largest maximum can jump); default never.
     **newton : dict
         Options of :class:`NewtonESC` (``omega``, ``a2``, ``k_newton``, ...).
 
@@ -256,9 +259,11 @@ class ProfiledNewtonESC(Tracker):
         tolerance: float = 0.1,
         z_top: float = 0.675,
         z_bottom: float = 30.0,
+        rescan: float | None = None,
         **newton: float,
     ) -> None:
         self.z_top, self.z_bottom = check_limits(z_top, z_bottom)
+        self.rescan = None if rescan is None else check_positive(rescan, "rescan")
         self.name = "esc-profile" if search_range is None else "esc-scan"
         self.search_range = (
             None if search_range is None else check_positive(search_range, "search_range")
@@ -269,11 +274,15 @@ class ProfiledNewtonESC(Tracker):
         self.profile = FullProfile(self.ramp, bin_size, self.tolerance)
 
     def reset(self, t: float, z: float) -> None:  # noqa: D102
-        self.ramp.reset(t, z)
+        self._scan(t, z, z)
+        self.estimate = math.nan
+
+    def _scan(self, t: float, z: float, zref: float) -> None:
+        """Start a traverse (local or full) from the reference ``zref`` [m], vehicle at ``z``."""
+        self.ramp.reset(t, zref)
         r = self.search_range
         self.profile.start(z, None if r is None else z - r, None if r is None else z + r)
         self.mode = "profile"
-        self.estimate = math.nan
 
     def step(self, t: float, z: float, y: float) -> float:  # noqa: D102
         if self.mode == "profile":
@@ -292,7 +301,10 @@ class ProfiledNewtonESC(Tracker):
             if self.ramp.arrived(z, self.tolerance):
                 self.newton.reset(t, self.ramp.zref)  # continuous reference
                 self.mode = "newton"
+                self._t_newton = t
             return ref
         ref = self.newton.step(t, z, y)
         self.estimate = self.newton.estimate
+        if self.rescan is not None and t - self._t_newton >= self.rescan:
+            self._scan(t, z, ref)  # look again: the largest maximum may have moved
         return ref
