@@ -33,6 +33,12 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
             "read_edf",
             "read_netcdf",
             "read_wtr",
+            "read_btl",
+            "read_castaway",
+            "read_slocum",
+            "read_rsk",
+            "read_ios",
+            "read_stdin",
             "write_netcdf",
         ),
     },
@@ -104,6 +110,7 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
     "Thermocline trackers": {
         "ctdkit.trackers": (
             "track",
+            "compare_trackers",
             "compare",
             "compare_suite",
             "make_tracker",
@@ -148,6 +155,7 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
             "OutputExistsError",
             "UnsafeFileError",
             "WriteError",
+            "FileHeaderWarning",
         ),
     },
     "Submodules": {

@@ -91,16 +91,10 @@ def test_package_is_typed():
 
 # --- private names and import cycles ----------------------------------------------------
 
-#: Private imports that live today in files other helpers are rewriting (#18).  Each entry is
-#: (importing module, imported private thing).  Delete an entry when its fix merges: the test
-#: fails on an entry that no longer occurs, so the list cannot go stale.
-PRIVATE_ALLOWED = {
-    # owned by helper "esc": trackers.simulate <- the private module esc._kernel
-    ("ctdkit.trackers.simulate", "ctdkit.esc._kernel"),
-    ("ctdkit.trackers.simulate", "ctdkit.esc._kernel._interp"),
-    # owned by helper "esc": esc._kernel <- _numba._numba (public now: ctdkit._numba.import_numba)
-    ("ctdkit.esc._kernel", "ctdkit._numba._numba"),
-}
+#: Tolerated private imports across modules: none (#18).  Each entry would be
+#: (importing module, imported private thing); the test fails on an entry that no longer
+#: occurs, so the list cannot go stale.
+PRIVATE_ALLOWED: set[tuple[str, str]] = set()
 #: Cycles between top-level parts of ctdkit that are tolerated (sorted member tuples): none.
 CYCLES_ALLOWED: set[tuple[str, ...]] = set()
 

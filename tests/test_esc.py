@@ -440,10 +440,11 @@ def test_glider_yoyo_time_varying(shared_data):
     from ctdkit.io import read
 
     f = field_from_dataset(read(shared_data / "glider/p5420304.nc"), time_varying=True)
-    assert f.times.size == 2 and f.times[1] > 3600  # down and up legs, hours apart
+    # down and up legs, hours apart (8 rows per interval: the blend's truth)
+    assert f.times.size == 9 and f.times[-1] > 3600
     # thermistor chain (cast, depth) on irregular levels: regridded, one profile per day
     lake = field_from_dataset(read(shared_data / "lake/Sparkling.daily.wtr"), time_varying=True)
-    assert lake.times.size == 200 and lake.times[1] == 86400.0
+    assert lake.times.size == 199 * 8 + 1 and lake.times[8] == 86400.0
     assert np.allclose(np.diff(lake.depth), lake.dz)
 
 
@@ -460,6 +461,15 @@ JSON_KEYS = [
     "crossings",
     "energy_J",
     "duration_s",
+    "t_first_lock_s",
+    "fraction_within_1m",
+    "converged",
+    "z_true_global",
+    "z_true_local",
+    "maximum_held",
+    "note",
+    "mission",
+    "config",
 ]
 
 
@@ -489,6 +499,14 @@ def test_cli_replay_profile(run_cli, tmp_path):
     assert list(out) == JSON_KEYS
     assert out["z_hat_maf_final"] == pytest.approx(15.0, abs=0.1)
     assert png.stat().st_size > 10_000 and nc.is_file()
+    # built-ins keep table 6.3 and the plain ESC mission; every default is in "config"
+    assert out["converged"] is True and out["note"] is None and out["mission"] == "esc"
+    assert (out["config"]["a1"], out["config"]["k_zeta"], out["config"]["z_bottom"]) == (
+        0.5,
+        10.0,
+        30.0,
+    )
+    assert out["z_true_global"] == out["z_true_local"] == pytest.approx(15.0, abs=0.01)
 
 
 @pytest.fixture
@@ -550,9 +568,12 @@ def test_cli_replay_mission_noise_default_bottom(cli, shared_data, tmp_path):
     status, _, err = cli(*args, "--mission", "profiles-then-esc")
     assert status == 0, err
     with xr.open_dataset(nc) as ds:
-        # --z-bottom defaults to the deepest binned depth of FILE
-        deepest = field_from_dataset(read(shared_data / "ctd/CTD_with_sigma_e00.cnv")).depth[-1]
-        assert ds.attrs["config_z_bottom"] == pytest.approx(deepest)
+        # --z-bottom defaults to the data's useful range (10 m below the deepest gradient of
+        # 20 % of the maximum: 140.25 m on this 200 m cast), not the deepest bin (198.25 m)
+        field = field_from_dataset(read(shared_data / "ctd/CTD_with_sigma_e00.cnv"))
+        assert ds.attrs["config_z_bottom"] == pytest.approx(140.25)
+        assert field.depth[-1] == pytest.approx(198.25)
+        assert ds.attrs["config_a1"] == 0.1 and ds.attrs["config_k_zeta"] == 3.0  # §7.3
         assert ds.attrs["config_noise"] == 0.005
         assert (ds["state"].values == STATE_CODES["profiling"]).any()
 

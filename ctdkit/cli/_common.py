@@ -277,10 +277,13 @@ def check_replay(args: argparse.Namespace, config: Any) -> None:
     """
     from ctdkit.limits import check_limit
 
-    steps = args.duration / config.dt
-    check_limit(
-        "max_replay_steps", steps, f"--duration {args.duration:.10g} / dt {config.dt:g}: steps"
-    )
+    duration = getattr(args, "duration", None)
+    if duration is not None:  # the defaults are bounded by the data (see ctdkit.esc.replay)
+        check_limit(
+            "max_replay_steps",
+            duration / config.dt,
+            f"--duration {duration:.10g} / dt {config.dt:g}: steps",
+        )
     check_limit("max_depth_m", config.z_bottom, "z_bottom [m]")
     start = getattr(args, "start_depth", None)
     if start is not None and not config.z_top <= start <= config.z_bottom:
@@ -373,9 +376,13 @@ def esc_config(args: argparse.Namespace, *, z_bottom: float | None = None) -> An
 def recorded_field(ds: xr.Dataset, args: argparse.Namespace) -> tuple[Any, Any]:
     """A recorded cast as an ESC field (``--leg``, ``--time-varying``) and its ESCConfig.
 
-    ``--z-bottom`` defaults to the deepest binned depth of the cast.
+    The config is :func:`ctdkit.esc.recorded.recorded_config` (the thesis's
+    real-data gains, limits from the data's useful range); the options given
+    override it.
     """
     from ctdkit.esc import field_from_dataset
+    from ctdkit.esc.recorded import recorded_config
 
     field = field_from_dataset(ds, leg=args.leg, time_varying=args.time_varying)
-    return field, esc_config(args, z_bottom=float(field.depth[-1]))
+    changes = {f: getattr(args, f) for f in ESC_OPTIONS if getattr(args, f, None) is not None}
+    return field, recorded_config(field, **changes)

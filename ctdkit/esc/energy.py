@@ -15,10 +15,46 @@ direction (forward for a downward force F > 0, reverse for F < 0), so the
 vehicle draws ``P(F) = n·P_1(F/n)``.  Energy is ``E = ∫ P(F(t)) dt``.
 
 The default ``n = 1`` (``ESCConfig.thrusters``) is the thesis's model
-(fig. 6.29: the controller force goes through one fitted T100 curve) and
-reproduces table 6.2 (E(10 s)/E(30 s) ≈ 6.6 vs 5.1 in the thesis).  With
+(fig. 6.29: the controller force goes through one fitted T100 curve).  With
 ``n = 4`` the idle draw of four thrusters (4·c₀ ≈ 0.5–4.6 W, from the fit's
-intercepts) dominates slow missions and the ratio drops to ≈ 2.9.
+intercepts) dominates slow missions.
+
+**Table 6.2** (2500 s on the eq. 6.2 parabola, table 6.3 otherwise, Δt = 1 ms;
+thesis 4011 / 5851 / 29920 J at T = 90 / 30 / 10 s, 56 / 131 / 385 crossings).
+Measured with this curve (:func:`ctdkit.esc.energy_table.table_6_2`; crossings
+56 / 131 / 384 in every case, energies the same to < 0.1 % for seeds 0–2):
+
+===================================  =====================  ===================
+model                                E(90 / 30 / 10 s) [J]  vs thesis [%]
+===================================  =====================  ===================
+this cubic, σ = 0                    2266 / 3896 / 25325    −44 / −33 / −15
+this cubic, σ = 0.004 °C             4106 / 4896 / 25540    +2 / −16 / −15
+this cubic, σ = 0.0045 °C            4401 / 5141 / 25598    +10 / −12 / −14
+chart interpolated, σ = 0            2792 / 4967 / 24634    −30 / −15 / −18
+chart interpolated, σ = 0.004 °C     4976 / 5816 / 24915    +24 / −1 / −17
+cubic via 0.48 W idle, σ = 0.004 °C  3805 / 4630 / 25556    −5 / −21 / −15
+===================================  =====================  ===================
+
+(σ per sensor; 0.004 °C, a CTD thermistor's accuracy class, is the default of
+:func:`ctdkit.esc.energy_table.table_6_2` and of ``ctdkit reproduce``; "chart
+interpolated": the T100 table linearly interpolated; "cubic via 0.48 W idle":
+a cubic per direction through the chart's mean zero-thrust power.)
+
+The thesis's final scheme adds sensor noise (§6.8) without giving σ; noise
+makes the controller force jitter, which costs energy mostly in the slow
+missions.  With this curve all three energies are within 15 % of the thesis
+for σ between 0.0042 and 0.0048 °C (+5…+14 / −15…−10 / −14.6…−14.3 %), and
+for no other σ.  E(10 s) is the binding figure: it is set by the ≈ 3 N rms
+force of the 10 s dither itself, which no noise level changes much, and every
+curve consistent with the published chart (the cubic, the chart interpolated,
+a cubic through the chart's idle power) gives 13.7–18 % less than the thesis
+(σ from 0 to 0.006 °C).  The thesis's three energies are reproduced to 0.4 %
+by 1.13 × (this curve's noise-free energy) + 0.58 W × 2500 s, i.e. a power
+curve 13 % above the chart plus a 0.58 W constant draw; a curve 13 % above
+the published chart is not consistent with it, so the remaining −14 % at
+T = 10 s is the model's known limit.  A single polynomial in signed thrust
+(degree 2–4, fitted to both directions at once) overshoots the idle power by
+14–23 W and gives +250…+480 % at T = 90 s.
 
 The coefficients are computed by ``datasets/fit_t100.py`` (which calls
 :func:`fit_power_curve`) and stored in :data:`T100_FORWARD` and
@@ -46,6 +82,7 @@ __all__ = [
     "load_t100_table",
     "power",
 ]
+
 
 #: Number of thrusters sharing the vertical force.
 N_THRUSTERS = 4

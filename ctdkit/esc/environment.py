@@ -27,7 +27,7 @@ gradient of its table.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -66,6 +66,10 @@ class Field:
         Depth [m] and value [°C/m] of the maximum gradient −dT/dz at each time.
     name : str
         Description of the source.
+    recorded : bool
+        True for a field built from measurements (a cast, legs of a log, a
+        chain): :func:`ctdkit.esc.replay` then uses the recorded-data defaults
+        of :mod:`ctdkit.esc.recorded`.
     """
 
     z0: float
@@ -75,6 +79,7 @@ class Field:
     z_true: FloatArray
     g_true: FloatArray
     name: str = "field"
+    recorded: bool = False
 
     def __post_init__(self) -> None:
         t = self.temperature
@@ -91,7 +96,7 @@ class Field:
     @property
     def depth(self) -> FloatArray:
         """Depth grid [m]."""
-        return self.z0 + self.dz * np.arange(self.temperature.shape[1])
+        return np.asarray(self.z0 + self.dz * np.arange(self.temperature.shape[1]), np.float64)
 
     @property
     def time_varying(self) -> bool:
@@ -125,6 +130,44 @@ class Field:
         tb = at[(i + 1, *idx)]
         return ta + u * (tb - ta)
 
+    def rescaled(self, time_scale: float) -> Field:
+        """The same field replayed ``time_scale`` times faster (times divided by it).
+
+        Examples
+        --------
+        >>> f = field_from_profiles([0, 86400], [0.0, 1.0], [[20.0, 19.0], [21.0, 19.0]])
+        >>> f.rescaled(100).times[[0, -1]].tolist()
+        [0.0, 864.0]
+        """
+        scale = check_positive(time_scale, "time_scale")
+        if scale == 1.0 or self.times.size == 1:
+            return self
+        return replace(self, times=self.times / scale, name=f"{self.name} (×{scale:g} faster)")
+
+    def truth_within(self, z_top: float, z_bottom: float) -> Field:
+        """The same field with its truth taken only over depths in ``[z_top, z_bottom]`` [m].
+
+        A recorded cast's largest gradient may sit outside the mission limits
+        (a surface artefact above ``z_top``, a deep step below ``z_bottom``);
+        the tracker can only be judged against the maximum it can reach.
+
+        Examples
+        --------
+        >>> z = np.arange(0.0, 30.0, 0.5)
+        >>> f = field_from_cast(z, 20 - 3 * np.tanh(z - 1) - np.tanh((z - 15) / 2))
+        >>> float(f.z_true[0]), float(f.truth_within(3.0, 30.0).z_true[0])
+        (1.25, 15.25)
+        """
+        z = self.depth
+        keep = (z >= z_top) & (z <= z_bottom)
+        if keep.sum() < 3:
+            return self
+        g = -np.gradient(self.temperature, z, axis=-1)
+        g = np.where(keep[None, :], g, -np.inf)
+        k = np.argmax(g, axis=-1)
+        gt = np.take_along_axis(g, k[:, None], axis=-1)[:, 0]
+        return replace(self, z_true=z[k], g_true=gt)
+
     def truth(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Depth [m] and value [°C/m] of the maximum gradient at times ``t`` [s]."""
         t = as_float_array(t, "t")
@@ -139,7 +182,7 @@ def _grid(z_range: tuple[float, float], dz: float) -> FloatArray:
     if not hi > lo:
         raise ValueError(f"z_range must be (shallow, deep) with deep > shallow; found {z_range}")
     n = int(np.ceil((hi - lo) / dz - 1e-9)) + 1
-    return lo + dz * np.arange(n)
+    return np.asarray(lo + dz * np.arange(n), dtype=np.float64)
 
 
 def _table_truth(z: FloatArray, temperature: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -234,13 +277,24 @@ def field_from_cast(
     res = bin_average_array(z[ok], t[ok], check_positive(spacing, "spacing"))
     table = _fill(res.centers, res.mean, name)[None, :]
     zt, gt = _table_truth(res.centers, table)
-    return Field(float(res.centers[0]), spacing, table, np.zeros(1), zt, gt, name)
+    return Field(float(res.centers[0]), spacing, table, np.zeros(1), zt, gt, name, True)
 
 
 def field_from_profiles(
-    times: ArrayLike, depth: ArrayLike, temperature: ArrayLike, *, name: str = "profiles"
+    times: ArrayLike,
+    depth: ArrayLike,
+    temperature: ArrayLike,
+    *,
+    name: str = "profiles",
+    substeps: int = 8,
 ) -> Field:
     """Time-varying field from binned profiles on a common regular grid.
+
+    Between two profiles the field is their linear blend in time.  The
+    maximum of a blend does not move linearly (it stays on one profile's peak,
+    then jumps to the other's), so the blend is tabulated at ``substeps``
+    instants per interval and the truth taken on each: the field (and what
+    the sensors see) is unchanged, only its truth is exact at those instants.
 
     Parameters
     ----------
@@ -250,14 +304,16 @@ def field_from_profiles(
         Regular depth grid [m], shape ``(m,)``.
     temperature : array_like
         Temperature [°C], shape ``(n, m)``; NaNs are filled along depth.
+    substeps : int, default 8
+        Rows per interval between two profiles (1: only the profiles).
 
     Examples
     --------
     >>> z = np.arange(0.0, 20.5, 0.5)
     >>> temp = np.stack([20 - np.tanh((z - c) / 2) for c in (8.0, 12.0)])
     >>> f = field_from_profiles([0, 100], z, temp)
-    >>> [float(v) for v in f.truth([0, 50, 100])[0]]
-    [8.0, 10.0, 12.0]
+    >>> [float(v) for v in f.truth([0, 25, 75, 100])[0]]
+    [8.0, 8.0, 12.0, 12.0]
     """
     t = as_float_array(times, "times", ndim=1, min_size=1)
     z = as_float_array(depth, "depth", ndim=1, min_size=2)
@@ -267,10 +323,18 @@ def field_from_profiles(
             f"temperature must have shape (len(times), len(depth)) = {(t.size, z.size)}; "
             f"found {temp.shape}"
         )
+    if not (isinstance(substeps, int) and substeps >= 1):
+        raise ValueError(f"substeps must be an int >= 1; found {substeps!r}")
     dz = float(z[1] - z[0])
     if not np.allclose(np.diff(z), dz):
         raise ValueError("depth must be a regular grid (constant spacing)")
     order = np.argsort(t)
     table = np.stack([_fill(z, temp[i], f"{name}[{i}]") for i in order])
+    t = t[order]
+    if substeps > 1 and t.size > 1:
+        u = np.arange(substeps) / substeps
+        t = np.r_[(t[:-1, None] + u * np.diff(t)[:, None]).ravel(), t[-1]]
+        a, b = table[:-1, None, :], table[1:, None, :]
+        table = np.concatenate([(a + u[None, :, None] * (b - a)).reshape(-1, z.size), table[-1:]])
     zt, gt = _table_truth(z, table)
-    return Field(float(z[0]), dz, table, t[order], zt, gt, name)
+    return Field(float(z[0]), dz, table, t, zt, gt, name, True)

@@ -8,6 +8,7 @@ mission phases through the fast kernel and returns the time series as an
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, fields
 from itertools import product
@@ -17,11 +18,9 @@ import numpy as np
 import xarray as xr
 
 from ctdkit._typing import SeedLike
-from ctdkit._validation import check_choice, make_rng
+from ctdkit._validation import check_choice
 from ctdkit.analytic import AnalyticProfile
-from ctdkit.esc import _kernel
 from ctdkit.esc.config import MISSIONS, ESCConfig, Mission
-from ctdkit.esc.controller import ESCController
 from ctdkit.esc.environment import (
     Field,
     field_from_analytic,
@@ -29,7 +28,7 @@ from ctdkit.esc.environment import (
     field_from_function,
     field_from_profiles,
 )
-from ctdkit.esc.metrics import ESCMetrics, compute_metrics
+from ctdkit.esc.metrics import ESCMetrics, compute_metrics, first_lock, fraction_within
 from ctdkit.esc.mission import (
     STATE_CODES,
     first_reference,
@@ -37,9 +36,26 @@ from ctdkit.esc.mission import (
     profile_reference,
     transit_reference,
 )
-from ctdkit.esc.vehicle import VehicleModel
+from ctdkit.esc.plant import Plant
+from ctdkit.esc.recorded import (
+    NO_GRADIENT,
+    convergence_note,
+    default_time_scale,
+    maxima,
+    recorded_config,
+    recorded_duration,
+)
 
-__all__ = ["ReplayResult", "batch_replay", "field_from_dataset", "make_field", "replay"]
+__all__ = [
+    "ReplayResult",
+    "batch_replay",
+    "field_from_dataset",
+    "make_field",
+    "replay",
+    "reachable_truth",
+    "resolve_defaults",
+    "scaled_field",
+]
 
 #: Default interval of the stored series [s] (25 001 samples for 2500 s).
 RECORD_DT = 0.1
@@ -69,6 +85,12 @@ class ReplayResult:
         The tabulated environment.
     config : ESCConfig
         The parameters used.
+    mission : str
+        The mission run.
+    start_depth : float or None
+        The start depth given (None: the mission's default).
+    time_scale : float
+        How many times faster than recorded a T(z, t) was replayed.
     """
 
     series: xr.Dataset
@@ -76,6 +98,59 @@ class ReplayResult:
     profiles: xr.Dataset | None
     field: Field
     config: ESCConfig
+    mission: str = "esc"
+    start_depth: float | None = None
+    time_scale: float = 1.0
+
+    @property
+    def converged(self) -> bool:
+        """True when Ẑ_MAF settled within 0.5 m of a true maximum (``t_converge_s`` is set).
+
+        Never on a field without a gradient (below 1e-4 °C/m: nothing to track).
+        """
+        return self.metrics.t_converge_s is not None and bool(
+            self.metrics.max_gradient_true > NO_GRADIENT
+        )
+
+    def summary(self) -> dict[str, Any]:
+        """The numbers of ``ctdkit replay --json``: metrics, maxima, convergence and the config.
+
+        Keys: every :class:`ESCMetrics` field (errors against the moving truth
+        of a time-varying field), ``t_first_lock_s`` (start of the first 30 s
+        with Ẑ_MAF within 1 m of the truth), ``fraction_within_1m`` (of the
+        vehicle, after that lock), ``converged``, ``z_true_global``
+        and ``z_true_local`` (the largest maximum of the measured gradient
+        within the limits, and the local maximum nearest to the final Ẑ_MAF:
+        equal when the tracker holds the global one), ``maximum_held``
+        (``'global'`` or ``'local'``), ``note`` (why it did not settle, or
+        None), ``mission`` and ``config`` (every ESCConfig parameter, the
+        mission, duration and start depth).
+        """
+        m, s = self.metrics, self.series
+        t = s["time"].values
+        z_g, _, z_l, _ = maxima(self.field, self.config, m.z_hat_maf_final, float(t[-1]))
+        esc = s["state"].values == STATE_CODES["esc"]
+        lock = first_lock(t[esc], s["z_hat_maf"].values[esc], s["z_true"].values[esc])
+        return {
+            **m.to_dict(),
+            "t_first_lock_s": lock,
+            "fraction_within_1m": fraction_within(t, s["z"].values, s["z_true"].values, lock),
+            "converged": self.converged,
+            "z_true_global": z_g,
+            "z_true_local": z_l,
+            "maximum_held": "global" if z_l == z_g else "local",
+            "note": convergence_note(self),
+            "mission": self.mission,
+            "config": {
+                **self.config.to_dict(),
+                "kp": self.config.kp,
+                "omega_h": self.config.cutoff,
+                "mission": self.mission,
+                "duration": m.duration_s,
+                "start_depth": self.start_depth,
+                "time_scale": self.time_scale,
+            },
+        }
 
     def profiles_as_cast(self) -> xr.Dataset | None:
         """The four profiles as a raw ctdkit cast (dim ``sample``; depth, temperature, time).
@@ -107,57 +182,134 @@ def field_from_dataset(
 
     * binned cast (dim ``depth``; irregular levels are interpolated linearly
       onto a regular grid of their smallest spacing): used as is (a ``cast`` dim with
-      ``elapsed_time`` or ``time`` per cast gives T(z, t) when ``time_varying``;
-      otherwise the first cast);
+      ``elapsed_time`` or ``time`` per cast gives T(z, t) when ``time_varying``
+      — a thermistor chain, a series of casts; otherwise the first cast);
     * raw cast (dim ``sample``): the first ``leg`` ('down' or 'up') leg, binned
       at ``spacing`` [m]; with ``time_varying`` every leg of
-      :func:`ctdkit.split_legs` becomes a profile at its mid-time.
+      :func:`ctdkit.split_legs` becomes a profile at its mid-time (a glider
+      or AUV yo-yo log; numeric or datetime ``time``).
+
+    Bad records are skipped with one :class:`~ctdkit.exceptions.ImplausibleValueWarning`
+    that counts them: samples with depth and temperature both exactly 0 or a
+    time at the 1970 epoch (placeholders of loggers), profiles (chain times,
+    casts, legs) with fewer than two finite temperatures, and repeated times.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from ctdkit.profile import make_profile
+    >>> z = np.r_[np.linspace(0, 20, 41), np.linspace(20, 0, 41)]
+    >>> t = pd.date_range("2024-06-01", periods=z.size, freq="10s").values
+    >>> ds = make_profile(depth=z, temperature=20 - np.tanh(z - 10), extra={"time": t})
+    >>> field_from_dataset(ds, time_varying=True).times[[0, -1]].tolist()   # legs' mid-times
+    [0.0, 410.0]
     """
-    from ctdkit.profile import bin_average, select_leg, split_legs, vertical_dim
+    from ctdkit.profile import select_leg, vertical_dim
 
     check_choice(leg, "leg", ("down", "up"))
     name = str(ds.attrs.get("profile_name", ds.attrs.get("source_file", "dataset")))
     if vertical_dim(ds) == "depth":
-        z = np.asarray(ds["depth"].values, dtype=float)
-        temp = np.asarray(ds["temperature"].values, dtype=float)
-        step = np.diff(z)
-        if not np.allclose(step, step[0]):  # irregular levels (thermistor chain): regrid
-            grid = np.arange(z[0], z[-1] + step.min() / 2, step.min())
-            rows = np.atleast_2d(temp)
-            temp = np.stack([np.interp(grid, z[np.isfinite(r)], r[np.isfinite(r)]) for r in rows])
-            temp = temp[0] if np.ndim(ds["temperature"].values) == 1 else temp
-            z = grid
-        if temp.ndim == 1:
-            return field_from_profiles([0.0], z, temp[None, :], name=name)
-        if time_varying:
-            times = _cast_times(ds)
-            return field_from_profiles(times, z, temp, name=name)
-        return field_from_profiles([0.0], z, temp[:1], name=name)
+        return _binned_field(ds, name, time_varying)
     if "cast" in ds.dims:
         if time_varying:  # a stack of raw casts: bin each, one profile per cast
-            b = bin_average(ds, spacing, variables=["temperature"])
-            temp = np.asarray(b["temperature"].values, dtype=float)
-            keep = np.isfinite(temp).sum(axis=-1) >= 2
-            times = _cast_times(ds)
-            return field_from_profiles(
-                times[keep],
-                np.asarray(b["depth"].values, float),
-                temp[keep],
-                name=f"{name} ({int(keep.sum())} casts)",
-            )
+            return _stacked_casts_field(ds, name, spacing)
         ds = ds.isel(cast=0)
     if not time_varying:
-        one = select_leg(ds, leg)
+        one = select_leg(ds, "down" if leg == "down" else "up")
         return field_from_cast(
             one["depth"].values,
             one["temperature"].values,
             spacing=spacing,
             name=f"{name} ({leg} leg)",
         )
+    return _yoyo_field(ds, name, spacing)
+
+
+def _warn_skipped(name: str, n: int, what: str) -> None:
+    if n:
+        from ctdkit.exceptions import ImplausibleValueWarning
+
+        warnings.warn(f"{name}: skipped {n} {what}", ImplausibleValueWarning, stacklevel=4)
+
+
+def _good_rows(times: np.ndarray, temp: np.ndarray, name: str) -> np.ndarray:
+    """Indices of the profiles to keep, in time order (≥ 2 finite values, one per time)."""
+    finite = np.isfinite(temp).sum(axis=-1) >= 2
+    ok_t = np.isfinite(times)
+    _warn_skipped(name, int((~finite & ok_t).sum()), "profiles with fewer than 2 finite "
+                  f"temperatures (all-NaN) of {times.size}")  # fmt: skip
+    _warn_skipped(name, int((~ok_t).sum()), "profiles without a valid time (NaT or epoch 1970)")
+    keep = np.flatnonzero(finite & ok_t)
+    keep = keep[np.argsort(times[keep], kind="stable")]
+    dup = np.r_[False, np.diff(times[keep]) <= 0]
+    _warn_skipped(name, int(dup.sum()), "profiles with a repeated time")
+    return keep[~dup]
+
+
+def _binned_field(ds: xr.Dataset, name: str, time_varying: bool) -> Field:
+    z = np.asarray(ds["depth"].values, dtype=float)
+    temp = np.atleast_2d(np.asarray(ds["temperature"].values, dtype=float))
+    if temp.shape[0] > 1 and time_varying:
+        times = _cast_times(ds)
+        keep = _good_rows(times, temp, name)
+        if keep.size == 0:
+            raise ValueError(f"{name}: no profile with 2 finite temperatures and a valid time")
+        times, temp = times[keep] - times[keep[0]], temp[keep]
+    else:
+        temp = temp[:1]
+    step = np.diff(z)
+    if not np.allclose(step, step[0]):  # irregular levels (thermistor chain): regrid
+        grid = np.arange(z[0], z[-1] + step.min() / 2, step.min())
+        rows = []
+        for r in temp:
+            ok = np.isfinite(r)
+            rows.append(
+                np.interp(grid, z[ok], r[ok]) if ok.sum() >= 2 else np.full(grid.size, np.nan)
+            )
+        temp, z = np.stack(rows), grid
+    if temp.shape[0] == 1:
+        return field_from_profiles([0.0], z, temp, name=name)
+    return field_from_profiles(times, z, temp, name=name)
+
+
+def _stacked_casts_field(ds: xr.Dataset, name: str, spacing: float) -> Field:
+    from ctdkit.profile import bin_average
+
+    b = bin_average(ds, spacing, variables=["temperature"])
+    temp = np.asarray(b["temperature"].values, dtype=float)
+    times = _cast_times(ds)
+    keep = _good_rows(times, temp, name)
+    return field_from_profiles(
+        times[keep] - times[keep[0]],
+        np.asarray(b["depth"].values, float),
+        temp[keep],
+        name=f"{name} ({keep.size} casts)",
+    )
+
+
+def _bad_samples(ds: xr.Dataset, t: np.ndarray) -> np.ndarray:
+    """Placeholder records: depth and temperature both exactly 0, or a time at the 1970 epoch."""
+    z = np.asarray(ds["depth"].values, dtype=float)
+    temp = np.asarray(ds["temperature"].values, dtype=float)
+    bad = (z == 0.0) & (temp == 0.0)
+    return bad | ~np.isfinite(t)
+
+
+def _yoyo_field(ds: xr.Dataset, name: str, spacing: float) -> Field:
+    from ctdkit.profile import bin_average, split_legs
+
     if "time" not in ds:
-        raise ValueError(f"time_varying needs a 'time' variable in the cast {name!r}")
-    legs = split_legs(ds)
+        raise ValueError(
+            f"time_varying needs a 'time' variable in the cast {name!r} (numeric seconds or "
+            "datetimes; map a column with --var time=COLUMN)"
+        )
     t = _seconds(ds["time"].values)
+    bad = _bad_samples(ds, t)
+    _warn_skipped(name, int(bad.sum()), "bad records (all-zero, or a time at epoch 1970)")
+    if bad.any():
+        ds = ds.isel(sample=np.flatnonzero(~bad))
+        t = t[~bad]
+    legs = split_legs(ds)
     lab = legs["leg"].values
     n = int(legs.sizes["legs"])
     if n < 1:
@@ -167,6 +319,7 @@ def field_from_dataset(
     start = np.floor(lo / spacing) * spacing
     stop = (np.floor(hi / spacing) + 1) * spacing
     rows, times = [], []
+    grid = np.zeros(0)
     for k in range(n):
         sel = lab == k
         b = bin_average(
@@ -179,36 +332,49 @@ def field_from_dataset(
         rows.append(np.asarray(b["temperature"].values, dtype=float))
         times.append(0.5 * (np.nanmin(t[sel]) + np.nanmax(t[sel])))
         grid = np.asarray(b["depth"].values, dtype=float)
-    times_arr = np.asarray(times) - times[0]
-    return field_from_profiles(times_arr, grid, np.stack(rows), name=f"{name} ({n} legs)")
+    temp, times_arr = np.stack(rows), np.asarray(times)
+    keep = _good_rows(times_arr, temp, name)
+    if keep.size == 0:
+        raise ValueError(f"{name}: no leg with 2 finite binned temperatures")
+    return field_from_profiles(
+        times_arr[keep] - times_arr[keep[0]], grid, temp[keep], name=f"{name} ({keep.size} legs)"
+    )
 
 
 def _seconds(values: np.ndarray) -> np.ndarray:
+    """Times as float seconds: datetimes since the first valid one; 1970-epoch placeholders → NaN.
+
+    Numeric times are taken as seconds; when they look like Unix times (median
+    after 1973) values before 1973 are placeholders (NaN).
+    """
     v = np.asarray(values)
     if np.issubdtype(v.dtype, np.datetime64):
-        return (v - v[np.isfinite(v.astype("datetime64[ns]").astype(float))][0]).astype(
-            "timedelta64[ns]"
-        ).astype(float) / 1e9
-    return v.astype(float)
+        ns = v.astype("datetime64[ns]")
+        bad = np.isnat(ns) | (ns < np.datetime64("1971-01-01"))
+        out = np.full(v.shape, np.nan)
+        if (~bad).any():
+            out[~bad] = (ns[~bad] - ns[~bad][0]).astype("timedelta64[ns]").astype(float) / 1e9
+        return out
+    out = v.astype(float)
+    finite = np.isfinite(out)
+    if finite.any() and np.median(out[finite]) > 1e8:
+        out = np.where(out < 1e8, np.nan, out)
+    return out
 
 
 def _cast_times(ds: xr.Dataset) -> np.ndarray:
+    """Time of each cast [s] (NaN where it has none); the first valid one is the origin."""
     for name in ("elapsed_time", "time"):
         if name in ds.variables and ds[name].dims == ("cast",):
-            t = _seconds(ds[name].values)
-            return t - t[0]
+            return _seconds(ds[name].values)
     if "time" in ds.variables and ds["time"].dims[0] == "cast" and ds["time"].ndim == 2:
         v = ds["time"].values
-        first = np.array(
-            [
-                row[~np.isnat(row)][0]
-                if np.issubdtype(row.dtype, np.datetime64)
-                else row[np.isfinite(row)][0]
-                for row in v
-            ]
-        )
-        t = _seconds(first)
-        return t - t[0]
+        if np.issubdtype(v.dtype, np.datetime64):
+            fill = np.datetime64("NaT")
+            first = np.array([r[~np.isnat(r)][0] if (~np.isnat(r)).any() else fill for r in v])
+        else:
+            first = np.array([r[np.isfinite(r)][0] if np.isfinite(r).any() else np.nan for r in v])
+        return _seconds(first)
     raise ValueError("time_varying needs 'elapsed_time' or 'time' along 'cast' in the Dataset")
 
 
@@ -240,93 +406,19 @@ def make_field(
     )
 
 
-class _Runner:
-    """Runs phases of the closed loop through the kernel, writing one output buffer."""
-
-    def __init__(
-        self,
-        field: Field,
-        config: ESCConfig,
-        n_total: int,
-        stride: int,
-        start: float,
-        rng: SeedLike,
-        fast: bool,
-    ) -> None:
-        self.field, self.config, self.stride = field, config, stride
-        v = VehicleModel(config.kp, config.dt)
-        z0 = float(start)
-        self.vs = np.array([*v.initial_state(z0), z0])
-        self.ctrl = ESCController(config, z0)
-        self.out = np.empty((len(_SERIES) + 1, n_total // stride + 2))
-        self.acc = np.zeros(3)
-        self.k = 0
-        self.n_total = n_total
-        self.row = 0
-        self.rng = make_rng(rng) if config.noise > 0 else None
-        self.sim = (
-            _kernel.simulate if fast else getattr(_kernel.simulate, "py_func", _kernel.simulate)
-        )
-        self._zt = np.ascontiguousarray(field.z_true, dtype=np.float64)
-        self._empty = np.zeros(0)
-        self._sensors = config.sensor_weights()
-
-    @property
-    def remaining(self) -> int:
-        return self.n_total - self.k
-
-    def run(self, n: int, ref: np.ndarray | None, code: int) -> tuple[int, int]:
-        n = int(min(n, self.remaining))
-        if n <= 0:
-            return self.row, self.row
-        # keep the stride phase global: first sample of this phase index k
-        first = (-self.k) % self.stride
-        noise = self._empty
-        if self.rng is not None:
-            noise = self.rng.normal(0.0, self.config.noise, self.config.n_sensors * n)
-        f = self.field
-        rows = self.sim(
-            n,
-            self.k * self.config.dt,
-            self._empty if ref is None else ref[:n],
-            float(code),
-            self.vs,
-            self.ctrl.state,
-            self.ctrl.buffer,
-            self.ctrl.params,
-            f.z0,
-            f.dz,
-            f.temperature,
-            f.times,
-            self._zt,
-            noise,
-            self.stride,
-            self.out[:, self.row :],
-            self.acc,
-            first,
-            self._sensors,
-        )
-        start = self.row
-        self.row += int(rows)
-        self.k += n
-        return start, self.row
-
-    def restart_esc(self, z_hat: float) -> None:
-        self.ctrl = ESCController(self.config, z_hat, t_start=self.k * self.config.dt)
-
-
 def replay(
     source: Any,
     config: ESCConfig | None = None,
     *,
-    duration: float = 2500.0,
+    duration: float | None = None,
     start_depth: float | None = None,
-    mission: Mission = "esc",
+    mission: Mission | None = None,
     leg: str = "down",
     time_varying: bool = False,
     rng: SeedLike = None,
     record_dt: float = RECORD_DT,
     fast: bool = True,
+    time_scale: float | None = None,
 ) -> ReplayResult:
     """Replay ESC tracking of the maximum gradient through a temperature field.
 
@@ -337,16 +429,24 @@ def replay(
         analytic profile, a tabulated :class:`Field`, a callable ``T(z)`` or a
         ctdkit cast (see :func:`field_from_dataset`).
     config : ESCConfig, optional
-        Parameters; default table 6.3.
-    duration : float, default 2500
-        Simulated time [s].
+        Parameters; default table 6.3 for synthetic sources, and for recorded
+        data (a Dataset, or a :class:`Field` with ``recorded=True``)
+        :func:`ctdkit.esc.recorded.recorded_config`: the thesis's real-data
+        gains (A1 0.1, A2 1.25, K_ζ 3, §7.3), the first ESC reference at the
+        largest measured gradient and the limits of the data's useful range.
+    duration : float, optional
+        Simulated time [s]; default 2500, and for recorded data with the
+        default mission the four profiles + 1500 s
+        (:func:`~ctdkit.esc.recorded.recorded_duration`).
     start_depth : float, optional
         Depth where the vehicle starts (``esc``) or the first ESC reference
-        (``profiles-surface-esc``; default the 40 % rule) [m]; default
-        ``z_top`` for ``esc``.  Clipped to ``[z_top, z_bottom]``; NaN or inf
-        raises ValueError.
-    mission : {'esc', 'profiles-then-esc', 'profiles-surface-esc'}
-        Mission logic of thesis fig. 3.5 (see :mod:`ctdkit.esc.mission`).
+        (``profiles-surface-esc``; default the ``start_fraction`` rule) [m];
+        default ``z_top`` for ``esc``.  Clipped to ``[z_top, z_bottom]``; NaN
+        or inf raises ValueError.
+    mission : {'esc', 'profiles-then-esc', 'profiles-surface-esc'}, optional
+        Mission logic of thesis fig. 3.5 (see :mod:`ctdkit.esc.mission`);
+        default ``'esc'``, and ``'profiles-surface-esc'`` for recorded data
+        unless a ``start_depth`` is given.
     leg : {'down', 'up'}
         Leg of a raw cast to use.
     time_varying : bool
@@ -357,6 +457,11 @@ def replay(
         Interval of the stored series [s] (a multiple of ``config.dt``).
     fast : bool, default True
         Use the compiled kernel (False: the same code interpreted; slow).
+    time_scale : float, optional
+        Replay a time-varying field this many times faster than recorded;
+        default 1, and for a recorded T(z, t) longer than a day its span / 1 day
+        (:func:`~ctdkit.esc.recorded.default_time_scale`).  The duration of
+        a recorded T(z, t) defaults to its (scaled) span, at least 2500 s.
 
     Returns
     -------
@@ -368,16 +473,84 @@ def replay(
     >>> round(r.metrics.z_hat_maf_final, 1), round(r.metrics.gradient_final, 3)
     (15.0, 0.224)
     """
-    config = ESCConfig() if config is None else config
-    field = make_field(source, config, duration=duration, leg=leg, time_varying=time_varying)
+    base = ESCConfig() if config is None else config
+    field = make_field(
+        source, base, duration=2500.0 if duration is None else duration, leg=leg,
+        time_varying=time_varying,
+    )  # fmt: skip
+    field, time_scale = scaled_field(field, time_scale)
+    if mission is None and start_depth is not None:
+        mission = "esc"  # a start depth given: ESC from there (the thesis's §7.3 runs)
+    config, mission_name, duration = resolve_defaults(field, config, mission, duration)
+    field = reachable_truth(field, config)
     run, profiles = _run_mission(
-        field, config, duration, start_depth, mission, rng, record_dt, fast
+        field, config, duration, start_depth, mission_name, rng, record_dt, fast
     )
     series = _series(run.out[:, : run.row], field, config)
-    return ReplayResult(series, _metrics(run, field, config, duration), profiles, field, config)
+    return ReplayResult(
+        series,
+        _metrics(run, field, config, duration),
+        profiles,
+        field,
+        config,
+        mission_name,
+        start_depth,
+        float(time_scale),
+    )
 
 
-def _metrics(run: _Runner, field: Field, config: ESCConfig, duration: float) -> ESCMetrics:
+def scaled_field(field: Field, time_scale: float | None = None) -> tuple[Field, float]:
+    """``field`` replayed ``time_scale`` times faster (default: 1, a recorded T(z, t) ≤ 1 day/day).
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_profiles
+    >>> f = field_from_profiles([0, 10 * 86400.0], [0.0, 1.0], [[20, 19], [21, 19]])
+    >>> float(scaled_field(f)[0].times[-1]), scaled_field(f)[1]
+    (86400.0, 10.0)
+    """
+    if time_scale is None:
+        time_scale = default_time_scale(field) if field.recorded and field.time_varying else 1.0
+    return field.rescaled(time_scale), float(time_scale)
+
+
+def reachable_truth(field: Field, config: ESCConfig) -> Field:
+    """A recorded field with its truth taken within the mission limits (others unchanged)."""
+    return field.truth_within(config.z_top, config.z_bottom) if field.recorded else field
+
+
+def resolve_defaults(
+    field: Field, config: ESCConfig | None, mission: str | None, duration: float | None
+) -> tuple[ESCConfig, str, float]:
+    """The configuration, mission and duration a replay of ``field`` uses when not given.
+
+    Synthetic fields: table 6.3, ``'esc'``, 2500 s.  Recorded fields
+    (``field.recorded``): :func:`~ctdkit.esc.recorded.recorded_config`,
+    ``'profiles-surface-esc'`` and
+    :func:`~ctdkit.esc.recorded.recorded_duration` (2500 s for ``'esc'``;
+    a time-varying record: its span, at least 2500 s).
+
+    Examples
+    --------
+    >>> from ctdkit.esc import make_field
+    >>> field = make_field("gaussian", ESCConfig())
+    >>> cfg, mission, duration = resolve_defaults(field, None, None, None)
+    >>> cfg == ESCConfig(), mission, duration
+    (True, 'esc', 2500.0)
+    """
+    recorded = bool(getattr(field, "recorded", False))
+    if config is None:
+        config = recorded_config(field) if recorded else ESCConfig()
+    if mission is None:
+        mission = "profiles-surface-esc" if recorded else "esc"
+    if duration is None:
+        duration = recorded_duration(config) if recorded and mission != "esc" else 2500.0
+        if recorded and field.time_varying:
+            duration = max(2500.0, float(field.times[-1]))
+    return config, mission, float(duration)
+
+
+def _metrics(run: Plant, field: Field, config: ESCConfig, duration: float) -> ESCMetrics:
     out = run.out[:, : run.row]
     zt, gt = field.truth(out[0])
     return compute_metrics(
@@ -389,8 +562,8 @@ def _metrics(run: _Runner, field: Field, config: ESCConfig, duration: float) -> 
         gt,
         out[8] == STATE_CODES["esc"],
         period=config.period,
-        crossings=int(run.acc[1]),
-        energy=float(run.acc[0]),
+        crossings=run.crossings,
+        energy=run.energy,
         duration=float(duration),
     )
 
@@ -404,7 +577,7 @@ def _run_mission(
     rng: SeedLike,
     record_dt: float,
     fast: bool,
-) -> tuple[_Runner, xr.Dataset | None]:
+) -> tuple[Plant, xr.Dataset | None]:
     """Run the mission phases of fig. 3.5 through the kernel."""
     check_choice(mission, "mission", MISSIONS)
     if not duration > 0:
@@ -419,7 +592,7 @@ def _run_mission(
     else:
         z_start = config.z_top
     z_start = float(np.clip(z_start, config.z_top, config.z_bottom))
-    run = _Runner(field, config, n_total, stride, z_start, rng, fast)
+    run = Plant(field, config, n_total, z_start, rng=rng, stride=stride, fast=fast)
     profiles = None
     if mission != "esc":
         ref = profile_reference(z_start, config.z_top, config.z_bottom, config.profile_speed, dt)

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from ctdkit.esc.energy_table import TABLE_6_2_NOISE
 from ctdkit.thesis.model import Line, Panel
 
 __all__ = [
@@ -29,8 +30,9 @@ __all__ = [
 
 #: Sensor noise σ of the final scheme (§6.8) [°C per sensor]: the thesis adds noise but
 #: does not print σ; 0.004 °C is of the order of a CTD thermistor's initial accuracy
-#: (SBE 19plus: 0.005 °C).  It is not fitted to any published number.
-THESIS_NOISE = 0.004
+#: (SBE 19plus: 0.005 °C).  It is not fitted to any published number.  One value with
+#: :data:`ctdkit.esc.energy_table.TABLE_6_2_NOISE`.
+THESIS_NOISE = TABLE_6_2_NOISE
 
 
 class Context:
