@@ -788,9 +788,11 @@ def test_noise_estimate_and_adaptive_restart(shared_data):
     # a cast whose first fit leaves residuals >> noise gets the further starts (pairs
     # of width factors): p5420304 (MANIFEST: down cast 36-39 m) drops from 0.029 to
     # 0.023 °C and its peak moves from 37.4 to 39.3 m
+    # (prepare=False: the pinned figures are of every sample, as before ctdkit.prepare)
     ds = _read(shared_data, "glider/p5420304.nc")
-    one, auto = fit_thermocline(ds, starts=(1.0,)), fit_thermocline(ds)
-    every = fit_thermocline(ds, restart=None)
+    one = fit_thermocline(ds, starts=(1.0,), prepare=False)
+    auto = fit_thermocline(ds, prepare=False)
+    every = fit_thermocline(ds, restart=None, prepare=False)
     assert one.rmse == pytest.approx(0.0294, abs=0.001)
     assert auto.rmse == pytest.approx(0.0234, abs=0.001)
     assert auto.params["z_max_gradient"] == pytest.approx(39.3, abs=0.1)

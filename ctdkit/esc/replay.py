@@ -215,7 +215,9 @@ def field_from_dataset(
             return _stacked_casts_field(ds, name, spacing)
         ds = ds.isel(cast=0)
     if not time_varying:
-        one = select_leg(ds, "down" if leg == "down" else "up")
+        one = _prepared_down_leg(ds) if leg == "down" else None
+        if one is None:
+            one = select_leg(ds, "down" if leg == "down" else "up")
         return field_from_cast(
             one["depth"].values,
             one["temperature"].values,
@@ -223,6 +225,27 @@ def field_from_dataset(
             name=f"{name} ({leg} leg)",
         )
     return _yoyo_field(ds, name, spacing)
+
+
+def _prepared_down_leg(ds: xr.Dataset) -> xr.Dataset | None:
+    """The samples :func:`ctdkit.prepare` keeps of a raw cast (its down profile), or None.
+
+    None when ``prepare`` leaves the cast alone (not a raw cast) or keeps fewer
+    than two samples; then the first down leg of :func:`~ctdkit.profile.select_leg`
+    is used as before.
+    """
+    from ctdkit.qc.dataset import apply_flags
+    from ctdkit.qc.prepare import prepare
+    from ctdkit.qc.rules import PREPARE_FLAG
+
+    prepared = prepare(ds)
+    if PREPARE_FLAG not in prepared.variables:
+        return None
+    kept = apply_flags(prepared)
+    good = np.flatnonzero(
+        np.isfinite(kept["depth"].values) & np.isfinite(kept["temperature"].values)
+    )
+    return kept.isel(sample=good) if good.size >= 2 else None
 
 
 def _warn_skipped(name: str, n: int, what: str) -> None:

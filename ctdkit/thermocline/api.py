@@ -320,6 +320,7 @@ def fit_thermocline(
     min_points: int | None = None,
     min_delta_t: float = 0.5,
     max_iter: int = 300,
+    prepare: bool = True,
     **options: Any,
 ) -> ThermoclineFit:
     """Fit a parametric thermocline model to one cast or to many.
@@ -354,6 +355,11 @@ def fit_thermocline(
         ``'ignore'``: a failed cast gets NaNs, ``success=False`` and the reason
         in ``message``; ``'raise'``: raise :class:`~ctdkit.exceptions.CtdkitError`
         for the first failed cast.
+    prepare : bool, default True
+        Run :func:`ctdkit.prepare` on a raw Dataset first, so samples in air,
+        pressure glitches, the surface soak, loops and everything but the down
+        leg are left out (a binned cast, a stack or a chain is left alone).
+        ``False`` fits the raw samples as they are (after their QC flags).
     min_points, min_delta_t, max_iter
         See :func:`ctdkit.thermocline.fit_arrays` (``min_delta_t`` [°C]: a cast
         whose drop across its strongest gradient is smaller has no thermocline).
@@ -394,8 +400,12 @@ def fit_thermocline(
     cast_coord = None
     history = None
     if isinstance(data, xr.Dataset):
-        from ctdkit.processing import apply_flags  # flagged samples (QC, Argo) are left out
+        from ctdkit.qc.dataset import apply_flags  # flagged samples (QC, Argo) are left out
 
+        if prepare:
+            from ctdkit.qc.prepare import prepare as prepare_cast
+
+            data = prepare_cast(data)
         ds = _binned(apply_flags(data, variable) if variable in data else data, bin_size)
         if variable not in ds.variables:
             raise ProfileSchemaError(
