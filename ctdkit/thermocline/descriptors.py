@@ -135,6 +135,12 @@ def thermocline_depth(
     if t.ndim == 0 or t.shape[-1] < 2:  # no pair of levels: no gradient
         nan = np.full(shape, np.nan)
         return nan, nan.copy()
+    if spacing is not None and not refine:  # the one binned-gradient maximum of ctdkit
+        from ctdkit.gradient.kernels import bin_gradient_max
+
+        z = np.broadcast_to(as_float_array(depth, "depth"), t.shape)
+        zc, gc = bin_gradient_max(z, t, check_positive(spacing, "spacing"), label="center")
+        return np.asarray(zc, dtype=float), np.asarray(gc, dtype=float)
     t2 = np.atleast_2d(t).reshape(-1, t.shape[-1])
     z2 = np.broadcast_to(as_float_array(depth, "depth"), t.shape).reshape(t2.shape)
     if spacing is not None:
