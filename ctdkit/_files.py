@@ -33,6 +33,7 @@ __all__ = [
     "check_input_file",
     "check_output",
     "check_output_folder",
+    "make_output_folder",
     "write_atomic",
     "write_text_atomic",
 ]
@@ -156,6 +157,48 @@ def check_output_folder(folder: Path, out: PathLike) -> None:
         raise WriteError(
             errno.EACCES, f"cannot write {out}: no permission to write in folder {folder}"
         )
+
+
+def make_output_folder(folder: PathLike) -> Path:
+    """Create the output folder ``folder`` (and its parents) if needed; return it.
+
+    Raises
+    ------
+    OutputExistsError
+        ``folder`` exists and is not a folder (a file of that name).
+    WriteError
+        It cannot be created: one line naming it and why (no permission, a
+        parent that is a file, a read-only file system).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> base = pathlib.Path(tempfile.mkdtemp())
+    >>> make_output_folder(base / "run" / "one").is_dir()
+    True
+    >>> _ = (base / "report").write_text("x")
+    >>> make_output_folder(base / "report")
+    Traceback (most recent call last):
+    ...
+    ctdkit.exceptions.OutputExistsError: output folder ... is a file; expected a folder ...
+    """
+    out = Path(folder)
+    if out.exists() and not out.is_dir():
+        raise OutputExistsError(
+            f"output folder {out} is a file; expected a folder (or a new name) to write into"
+        )
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        parent = next((p for p in out.parents if p.exists()), Path("."))
+        if not parent.is_dir():
+            reason = f"{parent} is a file, not a folder"
+        else:
+            reason = _reason(exc, parent)[1]
+        raise WriteError(
+            exc.errno or errno.EIO, f"cannot create folder {out}: {reason}", str(out)
+        ) from None
+    return out
 
 
 _REASONS = {

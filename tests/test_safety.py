@@ -139,6 +139,22 @@ def test_cli_reproduce_refuses_an_earlier_report(capsys, tmp_path):
     assert (tmp_path / "REPORT.md").read_text() == "earlier run"
 
 
+def test_reproduce_out_that_is_a_file_is_one_line(capsys, tmp_path):
+    """``reproduce --out FILE``: was a raw ``[Errno 17] File exists``; now names the file."""
+    report = tmp_path / "report"
+    report.write_text("a file, not a folder")
+    status, stdout, err = cli(capsys, "reproduce", "--out", report, "--only", "chapter4")
+    assert status == 1 and stdout == ""
+    one_line_error(err, f"output folder {report} is a file; expected a folder")
+    assert "Errno" not in err
+    status, _, err = cli(capsys, "reproduce", "--out", report / "sub", "--only", "chapter4")
+    assert status == 1
+    one_line_error(err, f"cannot create folder {report / 'sub'}", f"{report} is a file")
+    assert report.read_text() == "a file, not a folder"
+    with pytest.raises(OutputExistsError, match="is a file"):
+        ctdkit.thesis.reproduce(report, only="chapter4", progress=False)
+
+
 def test_cli_replay_and_compare_write_with_overwrite(capsys, tmp_path):
     out, table = tmp_path / "series.nc", tmp_path / "t.md"
     for _ in range(2):  # the second run replaces the first

@@ -72,6 +72,13 @@ def reproduce(
     Returns
     -------
     ReproduceResult
+
+    Raises
+    ------
+    OutputExistsError
+        ``out`` is an existing file, not a folder.
+    WriteError
+        ``out`` cannot be created (no permission, a parent that is a file).
     """
     import sys
 
@@ -87,9 +94,11 @@ def reproduce(
     t0 = time.perf_counter()
     results: list[StepResult] = []
     files: list[str] = []
-    out_path = None if out is None else Path(out)
-    if out_path is not None:
-        out_path.mkdir(parents=True, exist_ok=True)
+    out_path = None
+    if out is not None:
+        from ctdkit._files import make_output_folder  # a file of that name: one-line error
+
+        out_path = make_output_folder(out)
     bar = tqdm(chosen, desc="reproduce", unit="step", disable=not show, file=sys.stderr)
     for _, func in bar:
         ts = time.perf_counter()
