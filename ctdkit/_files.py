@@ -48,8 +48,10 @@ _KINDS = (
 )
 
 
-def check_input_file(path: PathLike) -> os.stat_result:
+def check_input_file(path: PathLike, what: str = "a cast file") -> os.stat_result:
     """``os.stat`` of ``path`` if it is a regular file (symlinks followed), else an error.
+
+    ``what`` names the expected file in the messages (``"a bathymetry (.bth) file"``).
 
     Raises
     ------
@@ -78,10 +80,10 @@ def check_input_file(path: PathLike) -> os.stat_result:
     except OSError as exc:
         raise FileFormatError(f"{path}: cannot be read ({exc.strerror})") from None
     if stat.S_ISDIR(st.st_mode):
-        raise IsADirectoryError(f"{path}: is a directory, expected a cast file")
+        raise IsADirectoryError(f"{path}: is a directory, expected {what}")
     if not stat.S_ISREG(st.st_mode):
         kind = next((k for test, k in _KINDS if test(st.st_mode)), "special file")
-        raise FileFormatError(f"{path}: a {kind}, not a regular file; expected a cast file")
+        raise FileFormatError(f"{path}: a {kind}, not a regular file; expected {what}")
     if not os.access(path, os.R_OK):
         raise PermissionError(f"{path}: no permission to read it")
     return st

@@ -100,3 +100,61 @@ def test_accessor_methods(shared_data):
     binned = ctdkit.read(shared_data / "ctd" / "dPIRX010.cnv").ctd.select_leg().ctd.bin_average(2.0)
     assert "depth" in binned.dims
     assert math.isfinite(float(binned.ctd.thermocline_depth(method="density")))
+
+
+def _cli(capsys, *args):
+    """(status, stdout, stderr) of ``ctdkit ARGS`` in process; a usage error gives 2."""
+    from ctdkit.cli import main
+
+    try:
+        status = main([str(a) for a in args])
+    except SystemExit as exc:
+        status = exc.code
+    out = capsys.readouterr()
+    return status, out.out, out.err
+
+
+def test_derive_and_lake_options_are_usage_errors(capsys, shared_data, tmp_path):
+    """#19 on the #17 commands: NaN/out-of-range options exit 2 at parse time."""
+    wtr = shared_data / "lake" / "Sparkling.daily.wtr"
+    argo = shared_data / "argo" / "D4901079_007.nc"
+    cases = [
+        (["lake", wtr, "--json", "--mixed-cutoff", "nan"], "--mixed-cutoff"),
+        (["lake", wtr, "--json", "--mixed-cutoff=-1"], "--mixed-cutoff"),
+        (["derive", argo, tmp_path / "a.nc", "--longitude", "nan"], "--longitude"),
+        (["derive", argo, tmp_path / "a.nc", "--longitude=400"], "--longitude"),
+    ]
+    for argv, name in cases:
+        status, stdout, err = _cli(capsys, *argv)
+        assert status == 2 and stdout == "", argv
+        assert name in err.strip().splitlines()[-1], err
+    assert not (tmp_path / "a.nc").exists()
+
+
+@pytest.mark.filterwarnings("ignore::ctdkit.exceptions.CtdkitWarning")
+def test_derive_refuses_an_existing_output_unless_overwrite(capsys, shared_data, tmp_path):
+    argo = shared_data / "argo" / "D4901079_007.nc"
+    out = tmp_path / "d.nc"
+    out.write_bytes(b"precious")
+    status, _, err = _cli(capsys, "derive", argo, out)
+    assert status == 1 and "exists; pass --overwrite" in err and len(err.strip().splitlines()) == 1
+    assert out.read_bytes() == b"precious"
+    status, _, err = _cli(capsys, "derive", argo, out, "--overwrite")
+    assert status == 0, err
+    assert "sigma0" in ctdkit.read(out)
+
+
+def test_bathymetry_errors_name_the_file(capsys, shared_data, tmp_path):
+    wtr = shared_data / "lake" / "Sparkling.daily.wtr"
+    missing = tmp_path / "nosuch.bth"
+    status, _, err = _cli(capsys, "lake", wtr, "--csv", "--bathymetry", missing)
+    assert status == 1 and err.strip() == f"ctdkit lake: error: {missing}: no such file"
+    with pytest.raises(IsADirectoryError, match="expected a bathymetry"):
+        lake.read_bth(tmp_path)
+    swapped = tmp_path / "swapped.bth"
+    swapped.write_text("Bathymetry Depths,Bathymetry Areas\n0,100\n3,20\n5,50\n")
+    with pytest.warns(ctdkit.exceptions.ImplausibleValueWarning, match="grows with depth at 3–5 m"):
+        lake.read_bth(swapped)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lake.read_bth(shared_data / "lake" / "Sparkling.bth")  # the real one shrinks with depth

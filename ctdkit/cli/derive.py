@@ -6,7 +6,18 @@ import argparse
 import sys
 from typing import Any
 
-from ctdkit.cli._common import add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import (
+    add_common,
+    add_input,
+    add_overwrite,
+    check_out,
+    emit_json,
+    load_input,
+    number,
+)
+
+#: A longitude [°E]: −180 … 360 (both conventions).
+LONGITUDE = number(lo=-180, hi=360)
 
 
 def register(sub: Any) -> None:
@@ -22,7 +33,9 @@ def register(sub: Any) -> None:
     )
     add_input(p, builtin=False)
     p.add_argument("out", metavar="OUT.nc", help="netCDF file to write")
-    p.add_argument("--longitude", type=float, metavar="DEG", help="longitude of the cast [°E]")
+    p.add_argument(
+        "--longitude", type=LONGITUDE, metavar="DEG", help="longitude of the cast [°E, -180…360]"
+    )
     p.add_argument("--freshwater", action="store_true", help="fresh water: S_A = 0, no position")
     p.add_argument(
         "--salinity-from",
@@ -30,6 +43,7 @@ def register(sub: Any) -> None:
         default="auto",
         help="practical salinity source (auto: salinity if present, else conductivity)",
     )
+    add_overwrite(p)
     add_common(p)
     p.set_defaults(func=run)
 
@@ -39,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
     from ctdkit.io import write_netcdf
     from ctdkit.ocean import derive
 
+    check_out(args)  # before any work: an existing OUT.nc, or OUT.nc is FILE
     ds = load_input(args)
     out = derive(
         ds,
@@ -47,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
         freshwater=args.freshwater,
         salinity_from=args.salinity_from,
     )
-    write_netcdf(out, args.out)
+    write_netcdf(out, args.out, overwrite=args.overwrite, inputs=[args.file])
     added = [str(v) for v in out.data_vars if v not in ds.data_vars]
     if args.json:
         emit_json({"out": str(args.out), "added": added})

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.cli._common import add_input, emit_json, load_input
+from ctdkit.cli._common import add_input, emit_json, load_input, number
 
 #: Output keys, in column order (the issue's contract).
 KEYS = (
@@ -38,7 +38,11 @@ def register(sub: Any) -> None:
     add_input(p, builtin=False)
     p.add_argument("--bathymetry", metavar="FILE.bth", help="hypsography for Schmidt stability")
     p.add_argument(
-        "--mixed-cutoff", type=float, default=1.0, metavar="DEGC", help="mixed below this range"
+        "--mixed-cutoff",
+        type=number(lo=0),
+        default=1.0,
+        metavar="DEGC",
+        help="mixed below this temperature range [°C] (1.0)",
     )
     p.add_argument(
         "--nonseasonal", action="store_true", help="strongest gradient, not the seasonal peak"

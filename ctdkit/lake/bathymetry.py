@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from ctdkit._typing import FloatArray
-from ctdkit.exceptions import FileFormatError
+from ctdkit.exceptions import FileFormatError, ImplausibleValueWarning
 
 __all__ = ["Bathymetry", "read_bth"]
 
@@ -51,8 +52,14 @@ def read_bth(path: str | os.PathLike[str]) -> Bathymetry:
     FileNotFoundError
         If ``path`` does not exist.
     FileFormatError
-        No depth/area header, non-numeric rows, a negative area, repeated
-        depths, or fewer than two rows.
+        Not a regular file, no depth/area header, non-numeric rows, a negative
+        area, repeated depths, or fewer than two rows.
+
+    Warns
+    -----
+    ImplausibleValueWarning
+        The area grows with depth somewhere (a basin's area shrinks with
+        depth): most often rows whose depth and area columns were mixed up.
 
     Notes
     -----
@@ -68,6 +75,11 @@ def read_bth(path: str | os.PathLike[str]) -> Bathymetry:
     >>> bth.depth.tolist(), bth.surface_area
     ([0.0, 5.0, 10.0], 1000.0)
     """
+    from ctdkit._files import check_input_file
+
+    check_input_file(
+        path, "a bathymetry (.bth) file"
+    )  # a missing file, a folder or a FIFO: one line naming it
     with open(path, encoding="utf-8-sig") as fh:
         lines = [line.strip() for line in fh if line.strip()]
     if not lines:
@@ -78,7 +90,7 @@ def read_bth(path: str | os.PathLike[str]) -> Bathymetry:
         iarea = next(i for i, h in enumerate(header) if "area" in h)
     except StopIteration:
         raise FileFormatError(
-            f"{path}: header {lines[0]!r} must name a depth and an area column "
+            f"{path}: header {lines[0][:80]!r} must name a depth and an area column "
             "(e.g. 'Bathymetry Depths,Bathymetry Areas')"
         ) from None
     rows = []
@@ -100,4 +112,14 @@ def read_bth(path: str | os.PathLike[str]) -> Bathymetry:
         raise FileFormatError(f"{path}: negative area {area.min():g} m2")
     if np.any(np.diff(depth) == 0):
         raise FileFormatError(f"{path}: repeated depth in the hypsography")
+    grows = np.flatnonzero(np.diff(area) > 0)
+    if grows.size:
+        i = int(grows[0])
+        warnings.warn(
+            f"{path}: the area grows with depth at {depth[i]:g}–{depth[i + 1]:g} m "
+            f"({area[i]:g} → {area[i + 1]:g} m2; {grows.size} such step(s)); a lake's area "
+            "shrinks with depth: check the depth and area columns",
+            ImplausibleValueWarning,
+            stacklevel=2,
+        )
     return Bathymetry(depth=depth, area=area)
