@@ -138,13 +138,12 @@ class CtdAccessor:
         (:func:`ctdkit.lake.thermocline_depth`, keywords ``seasonal``, ``mixed_cutoff``).
         """
         from ctdkit._validation import check_choice
-        from ctdkit.lake import profile_arrays
         from ctdkit.lake import thermocline_depth as density_thermocline
-        from ctdkit.profile import vertical_dim
+        from ctdkit.profile import profile_arrays, vertical_dim
         from ctdkit.thermocline import thermocline_depth as gradient_thermocline
 
         check_choice(method, "method", ("gradient", "density"))
-        z, t = profile_arrays(self._ds, variable)
+        t, z, _ = profile_arrays(self._ds, variable)
         if method == "density":
             value = density_thermocline(z, t, **kwargs)
         else:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ctdkit.lake.bathymetry import Bathymetry, read_bth
-from ctdkit.lake.dataset import DESCRIPTORS, lake_descriptors, profile_arrays
+from ctdkit.lake.dataset import DESCRIPTORS, lake_descriptors
 from ctdkit.lake.kernels import (
     MetalimnionDepths,
     buoyancy_frequency,
@@ -20,7 +20,6 @@ __all__ = [
     "Bathymetry",
     "DESCRIPTORS",
     "lake_descriptors",
-    "profile_arrays",
     "read_bth",
     "MetalimnionDepths",
     "buoyancy_frequency",

@@ -9,7 +9,7 @@ import xarray as xr
 
 from ctdkit.lake import kernels
 from ctdkit.lake.bathymetry import Bathymetry
-from ctdkit.profile import add_history, vertical_dim
+from ctdkit.profile import add_history, profile_arrays
 
 __all__ = ["DESCRIPTORS", "lake_descriptors"]
 
@@ -22,50 +22,6 @@ DESCRIPTORS = {
     "center_buoyancy": ("m", "Centre of buoyancy (rLakeAnalyzer center.buoyancy)"),
     "max_buoyancy_frequency": ("s-2", "Largest squared buoyancy frequency N2 of the profile"),
 }
-
-
-def profile_arrays(ds: xr.Dataset, variable: str = "temperature") -> tuple[np.ndarray, np.ndarray]:
-    """``(depth, values)`` of a profile Dataset with the vertical axis last.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        A ctdkit profile (dimension ``depth`` with its coordinate, or ``sample``
-        with a ``depth`` variable).
-    variable : str, default "temperature"
-        The variable to return.
-
-    Returns
-    -------
-    depth, values : numpy.ndarray
-        ``depth`` 1-D for binned data (shared), else the shape of ``values``.
-
-    Raises
-    ------
-    KeyError
-        If ``variable`` or ``depth`` is missing.
-
-    Examples
-    --------
-    >>> import ctdkit
-    >>> ds = ctdkit.make_profile(depth=[0.0, 1.0], temperature=[10.0, 9.0])
-    >>> z, t = profile_arrays(ds)
-    >>> z.tolist(), t.tolist()
-    ([0.0, 1.0], [10.0, 9.0])
-    """
-    if variable not in ds:
-        raise KeyError(
-            f"variable {variable!r} not in the Dataset; found {sorted(map(str, ds.data_vars))}"
-        )
-    vdim = vertical_dim(ds)
-    da = ds[variable].transpose(..., vdim)
-    if "depth" not in ds.variables:
-        raise KeyError("the Dataset has no depth (a coordinate or variable) [m]")
-    depth = ds["depth"]
-    if depth.dims == (vdim,):
-        return np.asarray(depth.values, float), np.asarray(da.values, float)
-    z = depth.broadcast_like(da).transpose(*da.dims)
-    return np.asarray(z.values, float), np.asarray(da.values, float)
 
 
 def lake_descriptors(
@@ -114,7 +70,7 @@ def lake_descriptors(
     >>> round(float(out["thermocline_depth"]), 2), round(float(out["metalimnion_bottom"]), 2)
     (3.35, 6.44)
     """
-    z, t = profile_arrays(ds, variable)
+    t, z, tdims = profile_arrays(ds, variable)  # validated; depth broadcast to t
     th = kernels.thermocline_depth(z, t, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
     md = kernels.metalimnion_depths(z, t, slope=slope, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
     values: dict[str, Any] = {
@@ -128,8 +84,7 @@ def lake_descriptors(
         values["schmidt_stability"] = kernels.schmidt_stability(
             z, t, bathymetry.depth, bathymetry.area
         )
-    vdim = vertical_dim(ds)
-    dims = tuple(d for d in ds[variable].transpose(..., vdim).dims if d != vdim)
+    dims = tuple(tdims[:-1])
     out = xr.Dataset()
     for name in DESCRIPTORS:
         if name in values:
