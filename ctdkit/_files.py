@@ -19,13 +19,14 @@ for ever, ``/dev/zero`` never ends, a folder is not a cast.
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import os
 import stat
 import tempfile
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, ParamSpec, TypeVar
 
 from ctdkit.exceptions import FileFormatError, OutputExistsError, WriteError
 
@@ -34,6 +35,8 @@ __all__ = [
     "check_output",
     "check_output_folder",
     "make_output_folder",
+    "names_source",
+    "naming_source",
     "write_atomic",
     "write_text_atomic",
 ]
@@ -46,6 +49,53 @@ _KINDS = (
     (stat.S_ISBLK, "block device"),
     (stat.S_ISSOCK, "socket"),
 )
+
+
+@contextlib.contextmanager
+def naming_source(ds: Any) -> Iterator[None]:
+    """Prefix a ``ValueError`` raised inside with the file ``ds`` was read from.
+
+    A Dataset of :func:`ctdkit.read` carries its ``source_file`` attribute; an
+    error about its content ("no variable 'nosuch'") then says which file.  The
+    error keeps its type; one that names the file already is left as it is.
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> ds = xr.Dataset(attrs={"source_file": "cast.cnv"})
+    >>> with naming_source(ds):
+    ...     raise ValueError("profile has no variable 'nosuch'")
+    Traceback (most recent call last):
+    ...
+    ValueError: cast.cnv: profile has no variable 'nosuch'
+    """
+    try:
+        yield
+    except ValueError as exc:
+        source = getattr(ds, "attrs", {}).get("source_file")
+        if not source or str(source) in str(exc):
+            raise
+        try:
+            new = type(exc)(f"{source}: {exc}")
+        except Exception:  # pragma: no cover - an exception type with another signature
+            raise exc from None
+        raise new from None
+
+
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
+
+def names_source(func: Callable[_P, _R]) -> Callable[_P, _R]:
+    """Decorator: :func:`naming_source` of the Dataset passed first to ``func``."""
+    import functools
+
+    @functools.wraps(func)
+    def wrapper(*args: _P.args, **kwargs: _P.kwargs) -> _R:
+        with naming_source(args[0] if args else None):
+            return func(*args, **kwargs)
+
+    return wrapper
 
 
 def check_input_file(path: PathLike, what: str = "a cast file") -> os.stat_result:

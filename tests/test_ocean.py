@@ -9,6 +9,7 @@ one, so the oracle here is de Boyer Montégut et al. (2004)'s rule as they docum
 
 from __future__ import annotations
 
+import re
 import warnings
 
 import numpy as np
@@ -18,6 +19,7 @@ from hypothesis import strategies as st
 
 import ctdkit
 from ctdkit import lake, ocean
+from ctdkit.exceptions import ProfileSchemaError
 
 ARGO = ["D1901584_124", "D2902269_009", "D4901079_007", "D4902337_219", "D4903224_012"]
 
@@ -89,6 +91,22 @@ def test_missing_inputs_are_named():
     ds2 = ctdkit.make_profile(depth=[0.0, 10.0], temperature=[15.0, 14.0], latitude=10.0)
     with pytest.raises(ValueError, match="'salinity' or 'conductivity'.*freshwater=True"):
         ocean.derive(ds2, longitude=0.0)
+
+
+@pytest.mark.filterwarnings("ignore::ctdkit.exceptions.CtdkitWarning")
+def test_errors_about_a_read_file_name_it(shared_data):
+    """A Dataset read from a file: derive/mixed_layer/lake_descriptors errors start with it."""
+    path = shared_data / "ctd" / "SBE19plus.cnv"  # no position in the header
+    ds = ctdkit.read(path)
+    with pytest.raises(ValueError, match=rf"^{re.escape(str(path))}: derive needs the cast's lat"):
+        ocean.derive(ds)
+    with pytest.raises(ValueError, match=rf"^{re.escape(str(path))}: .*--freshwater"):
+        ocean.mixed_layer(ds, criterion="density")
+    with pytest.raises(ProfileSchemaError, match=rf"^{re.escape(str(path))}: .*'nosuch'"):
+        ctdkit.lake.lake_descriptors(ds, variable="nosuch")
+    bare = ctdkit.make_profile(depth=[0.0, 1.0], temperature=[10.0, 9.0])  # no file: no prefix
+    with pytest.raises(ProfileSchemaError, match=r"^profile has no variable 'nosuch'"):
+        ctdkit.lake.lake_descriptors(bare, variable="nosuch")
 
 
 def test_freshwater_derive_on_the_lake_chain(shared_data):

@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from ctdkit._files import names_source
 from ctdkit.lake import kernels
 from ctdkit.lake.bathymetry import Bathymetry
 from ctdkit.profile import add_history, profile_arrays
@@ -24,6 +25,7 @@ DESCRIPTORS = {
 }
 
 
+@names_source
 def lake_descriptors(
     ds: xr.Dataset,
     *,

@@ -7,6 +7,7 @@ from typing import Any, Literal
 import numpy as np
 import xarray as xr
 
+from ctdkit._files import names_source
 from ctdkit._validation import check_choice
 from ctdkit.ocean import mld as _mld
 from ctdkit.ocean import teos10
@@ -60,11 +61,13 @@ def _position(ds: xr.Dataset, name: str, given: float | None, like: xr.DataArray
         raise ValueError(
             f"derive needs the cast's {name} [{'°N' if name == 'latitude' else '°E'}] and the "
             f"Dataset has none (no {name!r} variable or attribute): pass {name}=... "
-            f"(CLI: --{name}); ctdkit never assumes a position for TEOS-10"
+            f"(CLI: --{name}); ctdkit never assumes a position for TEOS-10 (a lake: "
+            "freshwater=True, CLI --freshwater)"
         )
     return float(value)
 
 
+@names_source
 def derive(
     ds: xr.Dataset,
     *,
@@ -224,6 +227,7 @@ def derive(
     )
 
 
+@names_source
 def mixed_layer(
     ds: xr.Dataset,
     *,
