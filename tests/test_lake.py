@@ -276,3 +276,17 @@ def test_pylake_second_oracle(sparkling):
     sp = np.asarray(pylake.thermocline(ds["temperature"].values, z, s=0)[0], float)
     th = lake.thermocline_depth(z, ds["temperature"].values, seasonal=False)
     assert np.nanmedian(np.abs(sp - th)) < 1e-3
+
+
+def test_seawater_cast_warns_that_salinity_is_ignored(shared_data):
+    """An Argo cast (S ≈ 35): fresh-water density from T alone, said in a warning naming the file.
+
+    (dPIRX010.cnv got a 'thermocline' at 1004 m and a centre of buoyancy at 963 m unannounced.)
+    """
+    ds = ctdkit.read(shared_data / "argo" / "D4901079_007.nc")
+    with pytest.warns(ctdkit.exceptions.CtdkitWarning, match=r"D4901079_007.nc: median salinity 3"):
+        lake.lake_descriptors(ds)
+    chain = ctdkit.read_wtr(shared_data / "lake" / "Sparkling.daily.wtr")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lake.lake_descriptors(chain)  # no salinity: no warning

@@ -59,10 +59,20 @@ def lake_descriptors(
         One value per profile of each of :data:`DESCRIPTORS` (CF units in the
         attributes), with ``time`` when ``ds`` has it, and a ``history`` line.
 
+    Warns
+    -----
+    CtdkitWarning
+        The median ``salinity`` of ``ds`` is above 1 (sea or brackish water): the
+        descriptors use fresh-water density from temperature alone, so on a
+        seawater cast they describe temperature, not the density structure
+        (use :func:`ctdkit.ocean.derive` and :func:`ctdkit.ocean.mixed_layer`).
+
     Notes
     -----
     Every descriptor is the rLakeAnalyzer function of the same name
     (:mod:`ctdkit.lake.kernels`), applied to the valid levels of each profile.
+    Density is fresh water's (:func:`ctdkit.lake.water_density`), as in
+    rLakeAnalyzer: salinity is not used.
 
     Examples
     --------
@@ -73,6 +83,7 @@ def lake_descriptors(
     (3.35, 6.44)
     """
     t, z, tdims = profile_arrays(ds, variable)  # validated; depth broadcast to t
+    _warn_if_salty(ds)
     th = kernels.thermocline_depth(z, t, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
     md = kernels.metalimnion_depths(z, t, slope=slope, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
     values: dict[str, Any] = {
@@ -109,3 +120,25 @@ def lake_descriptors(
         f"mixed_cutoff={mixed_cutoff} degC, slope={slope} kg m-4"
         + (", with bathymetry)" if bathymetry is not None else ")"),
     )
+
+
+def _warn_if_salty(ds: xr.Dataset) -> None:
+    """Warn when a lake descriptor is asked of sea water (median salinity > 1)."""
+    if "salinity" not in ds.variables:
+        return
+    with np.errstate(invalid="ignore"):
+        s = np.asarray(ds["salinity"].values, float)
+        smed = float(np.nanmedian(s)) if np.isfinite(s).any() else np.nan
+    if smed > 1.0:
+        import warnings
+
+        from ctdkit.exceptions import CtdkitWarning
+
+        source = ds.attrs.get("source_file")
+        warnings.warn(
+            f"{source + ': ' if source else ''}median salinity {smed:.4g}: the lake descriptors "
+            "use fresh-water density from temperature alone (rLakeAnalyzer); for sea water "
+            "use ctdkit derive / ctdkit.ocean.mixed_layer",
+            CtdkitWarning,
+            stacklevel=3,
+        )
