@@ -158,3 +158,17 @@ def test_bathymetry_errors_name_the_file(capsys, shared_data, tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         lake.read_bth(shared_data / "lake" / "Sparkling.bth")  # the real one shrinks with depth
+
+
+@pytest.mark.filterwarnings("ignore::ctdkit.exceptions.CtdkitWarning")
+def test_lake_row_of_a_single_cast_has_its_start_time(capsys, shared_data):
+    """A .cnv cast has no time variable: the row's time is the header's start time, not null."""
+    status, stdout, err = _cli(
+        capsys, "lake", shared_data / "ctd" / "CTD_with_sigma_e00.cnv", "--json"
+    )
+    assert status == 0, err
+    (row,) = json.loads(stdout)
+    assert (
+        row["time"] == "2013-07-12T12:59:29"
+    )  # '# start_time = Jul 12 2013 12:59:29 [NMEA time, ...]'
+    assert "median salinity 33" in err  # and the sea-water warning

@@ -60,11 +60,10 @@ def rows(ds: Any, bathymetry: Any = None, **kwargs: Any) -> list[dict[str, Any]]
 
     out = lake_descriptors(ds, bathymetry=bathymetry, **kwargs)
     n = int(np.prod([out.sizes[d] for d in out["thermocline_depth"].dims], dtype=int))
-    times = (
-        np.atleast_1d(out["time"].values).astype("datetime64[s]").astype(str)
-        if "time" in out.coords
-        else [None] * n
-    )
+    if "time" in out.coords:
+        times = np.atleast_1d(out["time"].values).astype("datetime64[s]").astype(str)
+    else:  # one cast: its start time from the header (a .cnv's NMEA/system time)
+        times = [_start_time(out.attrs.get("start_time")) if n == 1 else None] * n
     table: list[dict[str, Any]] = []
     cols = {k: np.atleast_1d(out[k].values).ravel() for k in KEYS[1:] if k in out}
     for i in range(n):
@@ -72,6 +71,16 @@ def rows(ds: Any, bathymetry: Any = None, **kwargs: Any) -> list[dict[str, Any]]
         row.update({k: float(v[i]) for k, v in cols.items()})
         table.append(row)
     return table
+
+
+def _start_time(value: Any) -> str | None:
+    """``start_time`` attribute as ``YYYY-MM-DDTHH:MM:SS`` (UTC), or None."""
+    if value is None:
+        return None
+    try:
+        return str(np.datetime64(str(value).strip().rstrip("Z"), "s"))
+    except ValueError:
+        return None
 
 
 def run(args: argparse.Namespace) -> int:
