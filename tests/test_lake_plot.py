@@ -57,3 +57,11 @@ def test_ts_diagram_keeps_wild_samples_off_the_axes(shared_data):
     ax = cplot.ts_diagram(ds, robust=False)
     assert not [t for t in ax.texts if "outside" in t.get_text()]
     plt.close(ax.figure)
+
+
+def test_section_of_a_missing_variable_names_the_file(shared_data):
+    path = shared_data / "lake" / "Sparkling.daily.wtr"
+    ds = ctdkit.read_wtr(path)
+    with pytest.raises(ctdkit.exceptions.ProfileSchemaError, match=rf"^{path}: .*'nosuch'"):
+        cplot.plot_section(ds, variable="nosuch")  # was a bare KeyError
+    plt.close("all")

@@ -8,9 +8,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
+from ctdkit._files import names_source
+from ctdkit.exceptions import ProfileSchemaError
+
 __all__ = ["plot_section"]
 
 
+@names_source
 def plot_section(
     ds: xr.Dataset,
     variable: str = "temperature",
@@ -48,6 +52,14 @@ def plot_section(
     -------
     matplotlib.axes.Axes
 
+    Raises
+    ------
+    ValueError
+        No ``depth`` dimension (raw casts: bin them first), or not 2-D.
+    ProfileSchemaError
+        No ``variable`` (a :class:`ValueError`); the message names the file
+        ``ds`` was read from.
+
     Notes
     -----
     Descriptors follow rLakeAnalyzer (Read et al. 2011); mixed profiles have
@@ -70,6 +82,10 @@ def plot_section(
             "plot_section needs binned data with a 'depth' dimension (a chain or "
             "ctdkit.bin_average of the casts); found dimensions "
             f"{dict(ds.sizes)}"
+        )
+    if variable not in ds.data_vars:
+        raise ProfileSchemaError(
+            f"plot_section: no variable {variable!r}; found {sorted(map(str, ds.data_vars))}"
         )
     da = ds[variable].transpose(..., "depth")
     if da.ndim != 2:
