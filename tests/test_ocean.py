@@ -120,6 +120,11 @@ def test_freshwater_derive_on_the_lake_chain(shared_data):
     excess = out["density"].values - ocean.freshwater_density(t)
     assert 0.07 < excess[:, -1].min() and excess[:, -1].max() < 0.1
     assert "45°N" in out["n_squared"].attrs["comment"]
+    # N2 sits between the sensors: its depth and pressure say what they are
+    zi = out["depth_interface"]
+    assert zi.attrs["units"] == "m" and zi.attrs["positive"] == "down"
+    np.testing.assert_allclose(zi.values[:3], [0.25, 0.75, 1.25])
+    assert out["pressure_interface"].attrs["standard_name"] == "sea_water_pressure"
 
 
 def test_freshwater_equations_differ_by_a_near_constant_offset():

@@ -212,12 +212,29 @@ def derive(
         if comment:
             out["n_squared"].attrs["comment"] = comment
         out["pressure_interface"] = xr.DataArray(
-            pm, dims=idims, attrs={"long_name": "Pressure between levels", "units": "dbar"}
+            pm,
+            dims=idims,
+            attrs={
+                "standard_name": "sea_water_pressure",
+                "long_name": "Pressure between levels (gsw.Nsquared's p_mid)",
+                "units": "dbar",
+            },
         )
         if vdim in ds.coords and ds[vdim].ndim == 1:  # binned data: the interface depths
             zc = np.asarray(ds[vdim].values, float)
             out = out.assign_coords(
-                {idims[-1]: (idims[-1], 0.5 * (zc[1:] + zc[:-1]), {"units": "m"})}
+                {
+                    idims[-1]: (
+                        idims[-1],
+                        0.5 * (zc[1:] + zc[:-1]),
+                        {
+                            "standard_name": "depth",
+                            "long_name": "Depth midway between levels (where N2 is)",
+                            "units": "m",
+                            "positive": "down",
+                        },
+                    )
+                }
             )
     return add_history(
         out,
