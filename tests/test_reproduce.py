@@ -342,3 +342,32 @@ def test_value_difference_and_bounds_property(ours, thesis, tol):
     w = Value("k", "f", "q", ours, thesis, relation="≈")
     assert w.agrees is (abs(ours - thesis) <= (0.15 if thesis == 0 else 0.15 * abs(thesis)))
     assert not math.isnan(v.difference)
+
+
+def test_figures_are_written_atomically(tmp_path, monkeypatch):
+    """A PNG write that fails half-way (disk full) keeps the earlier PNG and leaves no temp file."""
+    import errno
+
+    import ctdkit.plot
+    from ctdkit.exceptions import WriteError
+
+    real_save = ctdkit.plot.save
+    names = [f.filename for f in reproduce(None, only="chapter4", progress=False).figures]
+    earlier = tmp_path / names[1]
+    earlier.write_bytes(b"earlier PNG")
+    calls = []
+
+    def failing_save(drawn, path, *, dpi=120):
+        calls.append(path)
+        if len(calls) == 2:
+            with open(path, "wb") as fh:
+                fh.write(b"half a PNG")
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real_save(drawn, path, dpi=dpi)
+
+    monkeypatch.setattr(ctdkit.plot, "save", failing_save)
+    with pytest.raises(WriteError, match=rf"cannot write .*{names[1]}: disk full"):
+        reproduce(tmp_path, only="chapter4", progress=False)
+    assert earlier.read_bytes() == b"earlier PNG"
+    assert (tmp_path / names[0]).read_bytes()[:4] == b"\x89PNG"
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names[:2])

@@ -45,7 +45,10 @@ def register(sub: Any) -> None:
         help="mixed below this temperature range [°C] (1.0)",
     )
     p.add_argument(
-        "--nonseasonal", action="store_true", help="strongest gradient, not the seasonal peak"
+        "--nonseasonal",
+        action="store_true",
+        help="thermocline and metalimnion around the strongest density gradient, not the "
+        "seasonal peak (rLakeAnalyzer seasonal=FALSE)",
     )
     fmt = p.add_mutually_exclusive_group(required=True)
     fmt.add_argument("--json", action="store_true", help="JSON list of rows on stdout")

@@ -131,9 +131,14 @@ def _with_seconds(res: StepResult, seconds: float) -> StepResult:
 
 
 def _write_figures(figs: Sequence[FigureSpec], out: Path) -> list[str]:
+    """Each figure as a PNG, written atomically (a failed write keeps the earlier PNG)."""
+    from ctdkit._files import write_atomic
     from ctdkit.plot import plot_figure, save
 
     paths = []
     for f in figs:
-        paths.append(save(plot_figure(f), str(out / f.filename), dpi=90))
+        drawn = plot_figure(f)
+        path = out / f.filename
+        write_atomic(path, lambda tmp, drawn=drawn: save(drawn, str(tmp), dpi=90), overwrite=True)
+        paths.append(str(path))
     return paths
