@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import os
 
-from ctdkit.exceptions import LimitExceededError
+from ctdkit.exceptions import CtdkitError, LimitExceededError
 
 __all__ = ["DEFAULTS", "LIMITS", "check_limit", "get_limit", "inflation_cap"]
 
@@ -63,8 +63,8 @@ def get_limit(name: str) -> float:
     ------
     KeyError
         ``name`` is not one of :data:`DEFAULTS`.
-    ValueError
-        The environment variable is not a positive number.
+    CtdkitError
+        The environment variable is not a positive number (a ``ValueError``).
     """
     if name not in DEFAULTS:
         raise KeyError(f"unknown limit {name!r}; limits: {sorted(DEFAULTS)}")
@@ -77,7 +77,8 @@ def get_limit(name: str) -> float:
     except ValueError:
         value = float("nan")
     if not value > 0 or value == float("inf"):
-        raise ValueError(f"${env} must be a positive number; found {text!r}")
+        # a CtdkitError, so that readers pass it on rather than blame the file being read
+        raise CtdkitError(f"${env} must be a positive number; found {text!r}")
     return int(value) if value.is_integer() else value
 
 

@@ -471,6 +471,17 @@ def test_limits_are_documented_and_overridable(monkeypatch):
         limits.get_limit("max_samples")
     with pytest.raises(KeyError, match="unknown limit"):
         limits.get_limit("max_fun")
+
+
+def test_a_bad_limit_variable_is_not_blamed_on_the_file(monkeypatch, capsys, shared_data):
+    """Was blamed on the netCDF: 'a variable cannot be decoded with its CF attributes'."""
+    monkeypatch.setenv("CTDKIT_MAX_SAMPLES", "lots")
+    status, _, err = cli(capsys, "read", shared_data / "argo" / "D4901079_007.nc")
+    assert status == 1
+    assert (
+        err.strip()
+        == "ctdkit read: error: $CTDKIT_MAX_SAMPLES must be a positive number; found 'lots'"
+    )
     assert limits.inflation_cap(1) == 64 * 1024**2 and limits.inflation_cap(10**9) == 2 * 1024**3
 
 
