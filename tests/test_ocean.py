@@ -217,3 +217,19 @@ def test_mld_errors():
         ocean.mld_density([0, 1], [25, 26], threshold=-1)
     with pytest.raises(ValueError, match="criterion"):
         ocean.mixed_layer(ctdkit.make_profile(depth=[0, 1], temperature=[1, 2]), criterion="x")
+
+
+def test_mixed_layer_refuses_a_raw_cast_with_two_legs(shared_data):
+    """SBE19plus.cnv goes down 22 m and back up: was 10.06 m, from both legs sorted together
+    (down leg 11.54 m, up leg 11.01 m); now an error that says to pass one leg."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ds = ctdkit.read(shared_data / "ctd" / "SBE19plus.cnv", latitude=40.0)
+    with pytest.raises(ValueError, match=r"SBE19plus.cnv: mixed_layer: .*down 22.4 m and back up"):
+        ocean.mixed_layer(ds, criterion="temperature")
+    down = ocean.mixed_layer(ctdkit.select_leg(ds, "down"), criterion="temperature")
+    assert float(down) == pytest.approx(11.54, abs=0.01)
+    # a surface soak (down 3 m, up 2.5 m) before the descent is one leg, not two
+    z = np.r_[np.linspace(0, 3, 10), np.linspace(3, 0.5, 10), np.linspace(0.5, 60, 120)]
+    soak = ctdkit.make_profile(depth=z, temperature=np.where(z < 25, 18.0, 18 - 0.1 * (z - 25)))
+    assert float(ocean.mixed_layer(soak, criterion="temperature")) == pytest.approx(27.0, abs=0.1)

@@ -13,7 +13,10 @@ from ctdkit.ocean import mld as _mld
 from ctdkit.ocean import teos10
 from ctdkit.profile import add_history, vertical_dim
 
-__all__ = ["DERIVED", "derive", "mixed_layer"]
+__all__ = ["DERIVED", "LEG_SPAN", "derive", "mixed_layer"]
+
+#: Vertical excursion [m] above which a raw cast's descent and ascent both count as legs.
+LEG_SPAN = 2.0
 
 #: Variables :func:`derive` adds, with their CF attributes.
 DERIVED: dict[str, dict[str, str]] = {
@@ -279,6 +282,13 @@ def mixed_layer(
         ``mixed_layer_depth`` [m] per cast, with the coordinate
         ``mld_reference_depth`` [m] (the depth that served as reference).
 
+    Raises
+    ------
+    ValueError
+        A raw cast holding both a down- and an up-leg (each over more than
+        :data:`LEG_SPAN` m): the two legs' samples would be sorted together
+        into one profile.  Pass one leg (:func:`ctdkit.select_leg`) or bin it.
+
     Examples
     --------
     >>> import ctdkit
@@ -299,6 +309,8 @@ def mixed_layer(
     if depth is None:
         raise ValueError("mixed_layer needs 'depth' [m]")
     z = np.asarray(depth.broadcast_like(da).transpose(*da.dims).values, float)
+    if vdim != "depth":
+        _refuse_two_legs(z)
     res = _mld.mld_threshold(
         z,
         da.values,
@@ -327,3 +339,21 @@ def mixed_layer(
             "n_shallow_reference": int(np.sum(res.shallow_reference)),
         },
     )
+
+
+def _refuse_two_legs(z: np.ndarray) -> None:
+    """Raise if a raw profile (vertical axis last) goes down and back up by > LEG_SPAN m."""
+    rows = z.reshape(-1, z.shape[-1]) if z.ndim else z.reshape(1, 1)
+    for i, row in enumerate(rows):
+        row = row[np.isfinite(row)]
+        if row.size < 3:
+            continue
+        k = int(np.argmax(row))
+        down, up = row[k] - row[: k + 1].min(), row[k] - row[k:].min()
+        if down > LEG_SPAN and up > LEG_SPAN:
+            where = f"profile {i}: " if rows.shape[0] > 1 else ""
+            raise ValueError(
+                f"mixed_layer: {where}the raw cast goes down {down:.1f} m and back up "
+                f"{up:.1f} m (two legs); pass one leg (ctdkit.select_leg(ds, 'down')) or "
+                "bin it, else both legs' samples are sorted into one profile"
+            )
