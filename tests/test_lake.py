@@ -290,3 +290,23 @@ def test_seawater_cast_warns_that_salinity_is_ignored(shared_data):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         lake.lake_descriptors(chain)  # no salinity: no warning
+
+
+def test_three_levels_and_empty_profiles():
+    """Three levels (R: no sub-sensor step, the midpoint) and an all-NaN profile (NaN).
+
+    Both were IndexErrors ("index 2 is out of bounds", "index -1 is out of bounds ... size 0").
+    """
+    z = [0.0, 2.0, 5.0]
+    t = np.array([[np.nan, np.nan, np.nan], [20.0, 15.0, 6.0], [20.0, 19.0, 6.0]])
+    rho = lake.water_density(t[1:])
+    steep = np.argmax(np.diff(rho, axis=-1) / np.diff(z), axis=-1)  # 0, then 1
+    assert steep.tolist() == [0, 1]
+    th = lake.thermocline_depth(z, t, seasonal=False)
+    np.testing.assert_allclose(th, [np.nan, 1.0, 3.5])  # mean(depths[thermoInd:(thermoInd+1)])
+    for name in ("center_buoyancy", "max_buoyancy_frequency"):
+        values = getattr(lake, name)(z, t)
+        assert np.isnan(values[0]) and np.all(np.isfinite(values[1:])), name
+    md = lake.metalimnion_depths(z, t)
+    assert np.isnan(md.top[0]) and np.isnan(md.bottom[0])
+    assert np.all(np.isnan(lake.thermocline_depth(z, np.full((2, 3), np.nan))))

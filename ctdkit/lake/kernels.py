@@ -125,6 +125,11 @@ def _by_levels(
     out: dict[str, FloatArray] = {}
     for g, pattern in enumerate(patterns):
         rows = np.flatnonzero(inverse == g)
+        if not pattern.any():  # no valid level: NaN (the kernel runs once for the keys)
+            empty = np.full((rows.size, 1), np.nan)
+            for key in kernel(empty, empty):
+                out.setdefault(key, np.full(t2.shape[0], np.nan))[rows] = np.nan
+            continue
         zz = z2[np.ix_(rows, pattern)]
         tt = t2[np.ix_(rows, pattern)]
         if np.any(np.diff(zz, axis=-1) < 0):
@@ -152,6 +157,8 @@ def _interp_peak(z: FloatArray, d: FloatArray, k: np.ndarray) -> FloatArray:
     n, nd = d.shape
     rows = np.arange(n)
     mid = 0.5 * (z[rows, k] + z[rows, k + 1])
+    if nd < 3:  # three levels: no gradient has a neighbour on both sides (R's guard)
+        return mid
     inside = (k > 0) & (k < nd - 1)
     kk = np.clip(k, 1, max(nd - 2, 1))
     with np.errstate(divide="ignore", invalid="ignore"):
