@@ -127,6 +127,20 @@ def test_freshwater_derive_on_the_lake_chain(shared_data):
     assert out["pressure_interface"].attrs["standard_name"] == "sea_water_pressure"
 
 
+def test_freshwater_on_sea_water_warns():
+    """freshwater=True on an S = 35 cast silently gave σ0 of fresh water; now it says so."""
+    ds = ctdkit.make_profile(
+        depth=[0.0, 10.0, 20.0], temperature=[15.0, 14.0, 10.0], salinity=[35.0] * 3
+    )
+    with pytest.warns(ctdkit.exceptions.CtdkitWarning, match=r"median salinity 35, sea water"):
+        out = ocean.derive(ds, freshwater=True)
+    assert np.all(out["absolute_salinity"].values == 0)
+    lake_water = ctdkit.make_profile(depth=[0.0, 10.0], temperature=[15.0, 8.0], salinity=[0.2] * 2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ocean.derive(lake_water, freshwater=True)  # fresh: no warning
+
+
 def test_freshwater_equations_differ_by_a_near_constant_offset():
     t = np.linspace(0, 30, 61)
     mm = ocean.freshwater_density(t, method="martin_mccutcheon")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ctdkit.lake.bathymetry import Bathymetry, read_bth
-from ctdkit.lake.dataset import DESCRIPTORS, lake_descriptors
+from ctdkit.lake.dataset import DESCRIPTORS, lake_descriptors, warn_if_salty
 from ctdkit.lake.kernels import (
     MetalimnionDepths,
     buoyancy_frequency,
@@ -30,4 +30,5 @@ __all__ = [
     "thermocline_depth",
     "thermocline_index",
     "water_density",
+    "warn_if_salty",
 ]

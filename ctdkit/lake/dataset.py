@@ -12,7 +12,7 @@ from ctdkit.lake import kernels
 from ctdkit.lake.bathymetry import Bathymetry
 from ctdkit.profile import add_history, profile_arrays
 
-__all__ = ["DESCRIPTORS", "lake_descriptors"]
+__all__ = ["DESCRIPTORS", "lake_descriptors", "warn_if_salty"]
 
 #: Output variables of :func:`lake_descriptors` with their units and meaning.
 DESCRIPTORS = {
@@ -83,7 +83,11 @@ def lake_descriptors(
     (3.35, 6.44)
     """
     t, z, tdims = profile_arrays(ds, variable)  # validated; depth broadcast to t
-    _warn_if_salty(ds)
+    warn_if_salty(
+        ds,
+        "the lake descriptors use fresh-water density from temperature alone (rLakeAnalyzer); "
+        "for sea water use ctdkit derive / ctdkit.ocean.mixed_layer",
+    )
     th = kernels.thermocline_depth(z, t, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
     md = kernels.metalimnion_depths(z, t, slope=slope, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
     values: dict[str, Any] = {
@@ -122,23 +126,45 @@ def lake_descriptors(
     )
 
 
-def _warn_if_salty(ds: xr.Dataset) -> None:
-    """Warn when a lake descriptor is asked of sea water (median salinity > 1)."""
+def warn_if_salty(ds: xr.Dataset, what: str) -> None:
+    """Warn, saying ``what``, when the median salinity of ``ds`` exceeds 1 (sea water).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A profile; nothing happens without a ``salinity`` variable [PSS-78].
+    what : str
+        What treats the water as fresh, and what to use instead (the message).
+
+    Warns
+    -----
+    CtdkitWarning
+        Median salinity > 1, naming the file ``ds`` was read from.
+
+    Examples
+    --------
+    >>> import warnings, ctdkit
+    >>> ds = ctdkit.make_profile(depth=[0.0, 10.0], temperature=[15.0, 14.0], salinity=[35, 35])
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     warn_if_salty(ds, "freshwater=True sets S_A = 0")
+    >>> str(w[0].message)
+    'median salinity 35, sea water: freshwater=True sets S_A = 0'
+    """
     if "salinity" not in ds.variables:
         return
-    with np.errstate(invalid="ignore"):
-        s = np.asarray(ds["salinity"].values, float)
-        smed = float(np.nanmedian(s)) if np.isfinite(s).any() else np.nan
-    if smed > 1.0:
+    s = np.asarray(ds["salinity"].values, float)
+    if not np.isfinite(s).any():
+        return
+    median = float(np.nanmedian(s))
+    if median > 1.0:
         import warnings
 
         from ctdkit.exceptions import CtdkitWarning
 
         source = ds.attrs.get("source_file")
         warnings.warn(
-            f"{source + ': ' if source else ''}median salinity {smed:.4g}: the lake descriptors "
-            "use fresh-water density from temperature alone (rLakeAnalyzer); for sea water "
-            "use ctdkit derive / ctdkit.ocean.mixed_layer",
+            f"{source + ': ' if source else ''}median salinity {median:.4g}, sea water: {what}",
             CtdkitWarning,
             stacklevel=3,
         )

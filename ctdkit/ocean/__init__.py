@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ctdkit.ocean.derive import DERIVED, derive, mixed_layer
+from ctdkit.ocean.derive import DERIVED, LEG_SPAN, derive, mixed_layer
 from ctdkit.ocean.mld import MixedLayerDepth, mld_density, mld_temperature, mld_threshold
 from ctdkit.ocean.teos10 import (
     CONDUCTIVITY_UNITS,
@@ -19,6 +19,7 @@ from ctdkit.ocean.teos10 import (
 __all__ = [
     "CONDUCTIVITY_UNITS",
     "DERIVED",
+    "LEG_SPAN",
     "MixedLayerDepth",
     "absolute_salinity",
     "conductivity_to_ms_cm",

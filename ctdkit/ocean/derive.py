@@ -159,6 +159,9 @@ def derive(
         raise ValueError("derive needs 'pressure' [dbar] or 'depth' [m]; the Dataset has neither")
     out = ds.copy()
     if freshwater:
+        from ctdkit.lake import warn_if_salty
+
+        warn_if_salty(ds, "freshwater=True (--freshwater) sets S_A = 0 and ignores it")
         sa = np.zeros_like(t)
         steps.append("fresh water: SA = 0")
     else:
