@@ -43,13 +43,15 @@ def sparkling(shared_data):
 
 
 def _check(ours, theirs, name):
-    # the contract: 0.01 m for depths, 0.1 % for Schmidt and N2, NaN where R is NaN
+    # the contract is 0.01 m for depths and 0.1 % for Schmidt and N2; the port achieves
+    # < 1e-13 m and < 2e-10 relative (the CSV's 15 digits), so the test holds it to 1e-9 m / 1e-8:
+    # a change that moved a depth by a micrometre would be a change of the algorithm
     np.testing.assert_array_equal(np.isnan(ours), np.isnan(theirs), err_msg=f"{name}: NaN pattern")
     ok = ~np.isnan(theirs)
     if name in ("schmidt_stability", "max_buoyancy_freq2"):
-        np.testing.assert_allclose(ours[ok], theirs[ok], rtol=1e-3, err_msg=name)
+        np.testing.assert_allclose(ours[ok], theirs[ok], rtol=1e-8, err_msg=name)
     else:
-        np.testing.assert_allclose(ours[ok], theirs[ok], atol=0.01, rtol=0, err_msg=name)
+        np.testing.assert_allclose(ours[ok], theirs[ok], atol=1e-9, rtol=0, err_msg=name)
 
 
 @pytest.mark.parametrize("part", ["tuning", "held_back"])

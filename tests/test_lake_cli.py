@@ -35,12 +35,15 @@ def test_lake_csv_matches_rlakeanalyzer(run_cli, shared_data):
     for key, col in [
         ("thermocline_depth", "thermo_depth"),
         ("metalimnion_top", "meta_top"),
+        ("metalimnion_bottom", "meta_bottom"),
         ("schmidt_stability", "schmidt_stability"),
+        ("center_buoyancy", "center_buoyancy"),
     ]:
         ours = np.array([float(r[key]) for r in rows])
         np.testing.assert_array_equal(np.isnan(ours), np.isnan(ref[col].values))
         ok = ~np.isnan(ours)
-        np.testing.assert_allclose(ours[ok], ref[col].values[ok], rtol=1e-3, atol=0.01)
+        # the CSV carries full float precision: what the API gives (test_lake.py), 1e-8 / 1e-9 m
+        np.testing.assert_allclose(ours[ok], ref[col].values[ok], rtol=1e-8, atol=1e-9)
     assert rows[0]["time"].startswith("2009-05-02T10:00")
 
 
