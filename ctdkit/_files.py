@@ -19,13 +19,14 @@ for ever, ``/dev/zero`` never ends, a folder is not a cast.
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import os
 import stat
 import tempfile
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, ParamSpec, TypeVar
 
 from ctdkit.exceptions import FileFormatError, OutputExistsError, WriteError
 
@@ -33,6 +34,9 @@ __all__ = [
     "check_input_file",
     "check_output",
     "check_output_folder",
+    "make_output_folder",
+    "names_source",
+    "naming_source",
     "write_atomic",
     "write_text_atomic",
 ]
@@ -47,8 +51,57 @@ _KINDS = (
 )
 
 
-def check_input_file(path: PathLike) -> os.stat_result:
+@contextlib.contextmanager
+def naming_source(ds: Any) -> Iterator[None]:
+    """Prefix a ``ValueError`` raised inside with the file ``ds`` was read from.
+
+    A Dataset of :func:`ctdkit.read` carries its ``source_file`` attribute; an
+    error about its content ("no variable 'nosuch'") then says which file.  The
+    error keeps its type; one that names the file already is left as it is.
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> ds = xr.Dataset(attrs={"source_file": "cast.cnv"})
+    >>> with naming_source(ds):
+    ...     raise ValueError("profile has no variable 'nosuch'")
+    Traceback (most recent call last):
+    ...
+    ValueError: cast.cnv: profile has no variable 'nosuch'
+    """
+    try:
+        yield
+    except ValueError as exc:
+        source = getattr(ds, "attrs", {}).get("source_file")
+        if not source or str(source) in str(exc):
+            raise
+        try:
+            new = type(exc)(f"{source}: {exc}")
+        except Exception:  # pragma: no cover - an exception type with another signature
+            raise exc from None
+        raise new from None
+
+
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
+
+def names_source(func: Callable[_P, _R]) -> Callable[_P, _R]:
+    """Decorator: :func:`naming_source` of the Dataset passed first to ``func``."""
+    import functools
+
+    @functools.wraps(func)
+    def wrapper(*args: _P.args, **kwargs: _P.kwargs) -> _R:
+        with naming_source(args[0] if args else None):
+            return func(*args, **kwargs)
+
+    return wrapper
+
+
+def check_input_file(path: PathLike, what: str = "a cast file") -> os.stat_result:
     """``os.stat`` of ``path`` if it is a regular file (symlinks followed), else an error.
+
+    ``what`` names the expected file in the messages (``"a bathymetry (.bth) file"``).
 
     Raises
     ------
@@ -77,10 +130,10 @@ def check_input_file(path: PathLike) -> os.stat_result:
     except OSError as exc:
         raise FileFormatError(f"{path}: cannot be read ({exc.strerror})") from None
     if stat.S_ISDIR(st.st_mode):
-        raise IsADirectoryError(f"{path}: is a directory, expected a cast file")
+        raise IsADirectoryError(f"{path}: is a directory, expected {what}")
     if not stat.S_ISREG(st.st_mode):
         kind = next((k for test, k in _KINDS if test(st.st_mode)), "special file")
-        raise FileFormatError(f"{path}: a {kind}, not a regular file; expected a cast file")
+        raise FileFormatError(f"{path}: a {kind}, not a regular file; expected {what}")
     if not os.access(path, os.R_OK):
         raise PermissionError(f"{path}: no permission to read it")
     return st
@@ -156,6 +209,48 @@ def check_output_folder(folder: Path, out: PathLike) -> None:
         raise WriteError(
             errno.EACCES, f"cannot write {out}: no permission to write in folder {folder}"
         )
+
+
+def make_output_folder(folder: PathLike) -> Path:
+    """Create the output folder ``folder`` (and its parents) if needed; return it.
+
+    Raises
+    ------
+    OutputExistsError
+        ``folder`` exists and is not a folder (a file of that name).
+    WriteError
+        It cannot be created: one line naming it and why (no permission, a
+        parent that is a file, a read-only file system).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> base = pathlib.Path(tempfile.mkdtemp())
+    >>> make_output_folder(base / "run" / "one").is_dir()
+    True
+    >>> _ = (base / "report").write_text("x")
+    >>> make_output_folder(base / "report")
+    Traceback (most recent call last):
+    ...
+    ctdkit.exceptions.OutputExistsError: output folder ... is a file; expected a folder ...
+    """
+    out = Path(folder)
+    if out.exists() and not out.is_dir():
+        raise OutputExistsError(
+            f"output folder {out} is a file; expected a folder (or a new name) to write into"
+        )
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        parent = next((p for p in out.parents if p.exists()), Path("."))
+        if not parent.is_dir():
+            reason = f"{parent} is a file, not a folder"
+        else:
+            reason = _reason(exc, parent)[1]
+        raise WriteError(
+            exc.errno or errno.EIO, f"cannot create folder {out}: {reason}", str(out)
+        ) from None
+    return out
 
 
 _REASONS = {

@@ -43,13 +43,15 @@ def sparkling(shared_data):
 
 
 def _check(ours, theirs, name):
-    # the issue's contract: 0.01 m for depths, 0.1 % for Schmidt and N2, NaN where R is NaN
+    # the issue's contract is 0.01 m for depths and 0.1 % for Schmidt and N2; the port achieves
+    # < 1e-13 m and < 2e-10 relative (the CSV's 15 digits), so the test holds it to 1e-9 m / 1e-8:
+    # a change that moved a depth by a micrometre would be a change of the algorithm
     np.testing.assert_array_equal(np.isnan(ours), np.isnan(theirs), err_msg=f"{name}: NaN pattern")
     ok = ~np.isnan(theirs)
     if name in ("schmidt_stability", "max_buoyancy_freq2"):
-        np.testing.assert_allclose(ours[ok], theirs[ok], rtol=1e-3, err_msg=name)
+        np.testing.assert_allclose(ours[ok], theirs[ok], rtol=1e-8, err_msg=name)
     else:
-        np.testing.assert_allclose(ours[ok], theirs[ok], atol=0.01, rtol=0, err_msg=name)
+        np.testing.assert_allclose(ours[ok], theirs[ok], atol=1e-9, rtol=0, err_msg=name)
 
 
 @pytest.mark.parametrize("part", ["tuning", "held_back"])
@@ -276,3 +278,37 @@ def test_pylake_second_oracle(sparkling):
     sp = np.asarray(pylake.thermocline(ds["temperature"].values, z, s=0)[0], float)
     th = lake.thermocline_depth(z, ds["temperature"].values, seasonal=False)
     assert np.nanmedian(np.abs(sp - th)) < 1e-3
+
+
+def test_seawater_cast_warns_that_salinity_is_ignored(shared_data):
+    """An Argo cast (S ≈ 35): fresh-water density from T alone, said in a warning naming the file.
+
+    (dPIRX010.cnv got a 'thermocline' at 1004 m and a centre of buoyancy at 963 m unannounced.)
+    """
+    ds = ctdkit.read(shared_data / "argo" / "D4901079_007.nc")
+    with pytest.warns(ctdkit.exceptions.CtdkitWarning, match=r"D4901079_007.nc: median salinity 3"):
+        lake.lake_descriptors(ds)
+    chain = ctdkit.read_wtr(shared_data / "lake" / "Sparkling.daily.wtr")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        lake.lake_descriptors(chain)  # no salinity: no warning
+
+
+def test_three_levels_and_empty_profiles():
+    """Three levels (R: no sub-sensor step, the midpoint) and an all-NaN profile (NaN).
+
+    Both were IndexErrors ("index 2 is out of bounds", "index -1 is out of bounds ... size 0").
+    """
+    z = [0.0, 2.0, 5.0]
+    t = np.array([[np.nan, np.nan, np.nan], [20.0, 15.0, 6.0], [20.0, 19.0, 6.0]])
+    rho = lake.water_density(t[1:])
+    steep = np.argmax(np.diff(rho, axis=-1) / np.diff(z), axis=-1)  # 0, then 1
+    assert steep.tolist() == [0, 1]
+    th = lake.thermocline_depth(z, t, seasonal=False)
+    np.testing.assert_allclose(th, [np.nan, 1.0, 3.5])  # mean(depths[thermoInd:(thermoInd+1)])
+    for name in ("center_buoyancy", "max_buoyancy_frequency"):
+        values = getattr(lake, name)(z, t)
+        assert np.isnan(values[0]) and np.all(np.isfinite(values[1:])), name
+    md = lake.metalimnion_depths(z, t)
+    assert np.isnan(md.top[0]) and np.isnan(md.bottom[0])
+    assert np.all(np.isnan(lake.thermocline_depth(z, np.full((2, 3), np.nan))))

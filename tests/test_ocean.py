@@ -9,6 +9,7 @@ one, so the oracle here is de Boyer Montégut et al. (2004)'s rule as they docum
 
 from __future__ import annotations
 
+import re
 import warnings
 
 import numpy as np
@@ -18,6 +19,7 @@ from hypothesis import strategies as st
 
 import ctdkit
 from ctdkit import lake, ocean
+from ctdkit.exceptions import ProfileSchemaError
 
 ARGO = ["D1901584_124", "D2902269_009", "D4901079_007", "D4902337_219", "D4903224_012"]
 
@@ -91,6 +93,22 @@ def test_missing_inputs_are_named():
         ocean.derive(ds2, longitude=0.0)
 
 
+@pytest.mark.filterwarnings("ignore::ctdkit.exceptions.CtdkitWarning")
+def test_errors_about_a_read_file_name_it(shared_data):
+    """A Dataset read from a file: derive/mixed_layer/lake_descriptors errors start with it."""
+    path = shared_data / "ctd" / "SBE19plus.cnv"  # no position in the header
+    ds = ctdkit.read(path)
+    with pytest.raises(ValueError, match=rf"^{re.escape(str(path))}: derive needs the cast's lat"):
+        ocean.derive(ds)
+    with pytest.raises(ValueError, match=rf"^{re.escape(str(path))}: .*--freshwater"):
+        ocean.mixed_layer(ds, criterion="density")
+    with pytest.raises(ProfileSchemaError, match=rf"^{re.escape(str(path))}: .*'nosuch'"):
+        ctdkit.lake.lake_descriptors(ds, variable="nosuch")
+    bare = ctdkit.make_profile(depth=[0.0, 1.0], temperature=[10.0, 9.0])  # no file: no prefix
+    with pytest.raises(ProfileSchemaError, match=r"^profile has no variable 'nosuch'"):
+        ctdkit.lake.lake_descriptors(bare, variable="nosuch")
+
+
 def test_freshwater_derive_on_the_lake_chain(shared_data):
     ds = ctdkit.read_wtr(shared_data / "lake" / "Sparkling.daily.wtr")
     out = ocean.derive(ds, freshwater=True)
@@ -102,6 +120,25 @@ def test_freshwater_derive_on_the_lake_chain(shared_data):
     excess = out["density"].values - ocean.freshwater_density(t)
     assert 0.07 < excess[:, -1].min() and excess[:, -1].max() < 0.1
     assert "45°N" in out["n_squared"].attrs["comment"]
+    # N2 sits between the sensors: its depth and pressure say what they are
+    zi = out["depth_interface"]
+    assert zi.attrs["units"] == "m" and zi.attrs["positive"] == "down"
+    np.testing.assert_allclose(zi.values[:3], [0.25, 0.75, 1.25])
+    assert out["pressure_interface"].attrs["standard_name"] == "sea_water_pressure"
+
+
+def test_freshwater_on_sea_water_warns():
+    """freshwater=True on an S = 35 cast silently gave σ0 of fresh water; now it says so."""
+    ds = ctdkit.make_profile(
+        depth=[0.0, 10.0, 20.0], temperature=[15.0, 14.0, 10.0], salinity=[35.0] * 3
+    )
+    with pytest.warns(ctdkit.exceptions.CtdkitWarning, match=r"median salinity 35, sea water"):
+        out = ocean.derive(ds, freshwater=True)
+    assert np.all(out["absolute_salinity"].values == 0)
+    lake_water = ctdkit.make_profile(depth=[0.0, 10.0], temperature=[15.0, 8.0], salinity=[0.2] * 2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ocean.derive(lake_water, freshwater=True)  # fresh: no warning
 
 
 def test_freshwater_equations_differ_by_a_near_constant_offset():
@@ -194,3 +231,19 @@ def test_mld_errors():
         ocean.mld_density([0, 1], [25, 26], threshold=-1)
     with pytest.raises(ValueError, match="criterion"):
         ocean.mixed_layer(ctdkit.make_profile(depth=[0, 1], temperature=[1, 2]), criterion="x")
+
+
+def test_mixed_layer_refuses_a_raw_cast_with_two_legs(shared_data):
+    """SBE19plus.cnv goes down 22 m and back up: was 10.06 m, from both legs sorted together
+    (down leg 11.54 m, up leg 11.01 m); now an error that says to pass one leg."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ds = ctdkit.read(shared_data / "ctd" / "SBE19plus.cnv", latitude=40.0)
+    with pytest.raises(ValueError, match=r"SBE19plus.cnv: mixed_layer: .*down 22.4 m and back up"):
+        ocean.mixed_layer(ds, criterion="temperature")
+    down = ocean.mixed_layer(ctdkit.select_leg(ds, "down"), criterion="temperature")
+    assert float(down) == pytest.approx(11.54, abs=0.01)
+    # a surface soak (down 3 m, up 2.5 m) before the descent is one leg, not two
+    z = np.r_[np.linspace(0, 3, 10), np.linspace(3, 0.5, 10), np.linspace(0.5, 60, 120)]
+    soak = ctdkit.make_profile(depth=z, temperature=np.where(z < 25, 18.0, 18 - 0.1 * (z - 25)))
+    assert float(ocean.mixed_layer(soak, criterion="temperature")) == pytest.approx(27.0, abs=0.1)

@@ -139,6 +139,22 @@ def test_cli_reproduce_refuses_an_earlier_report(capsys, tmp_path):
     assert (tmp_path / "REPORT.md").read_text() == "earlier run"
 
 
+def test_reproduce_out_that_is_a_file_is_one_line(capsys, tmp_path):
+    """``reproduce --out FILE``: was a raw ``[Errno 17] File exists``; now names the file."""
+    report = tmp_path / "report"
+    report.write_text("a file, not a folder")
+    status, stdout, err = cli(capsys, "reproduce", "--out", report, "--only", "chapter4")
+    assert status == 1 and stdout == ""
+    one_line_error(err, f"output folder {report} is a file; expected a folder")
+    assert "Errno" not in err
+    status, _, err = cli(capsys, "reproduce", "--out", report / "sub", "--only", "chapter4")
+    assert status == 1
+    one_line_error(err, f"cannot create folder {report / 'sub'}", f"{report} is a file")
+    assert report.read_text() == "a file, not a folder"
+    with pytest.raises(OutputExistsError, match="is a file"):
+        ctdkit.thesis.reproduce(report, only="chapter4", progress=False)
+
+
 def test_cli_replay_and_compare_write_with_overwrite(capsys, tmp_path):
     out, table = tmp_path / "series.nc", tmp_path / "t.md"
     for _ in range(2):  # the second run replaces the first
@@ -455,6 +471,17 @@ def test_limits_are_documented_and_overridable(monkeypatch):
         limits.get_limit("max_samples")
     with pytest.raises(KeyError, match="unknown limit"):
         limits.get_limit("max_fun")
+
+
+def test_a_bad_limit_variable_is_not_blamed_on_the_file(monkeypatch, capsys, shared_data):
+    """Was blamed on the netCDF: 'a variable cannot be decoded with its CF attributes'."""
+    monkeypatch.setenv("CTDKIT_MAX_SAMPLES", "lots")
+    status, _, err = cli(capsys, "read", shared_data / "argo" / "D4901079_007.nc")
+    assert status == 1
+    assert (
+        err.strip()
+        == "ctdkit read: error: $CTDKIT_MAX_SAMPLES must be a positive number; found 'lots'"
+    )
     assert limits.inflation_cap(1) == 64 * 1024**2 and limits.inflation_cap(10**9) == 2 * 1024**3
 
 

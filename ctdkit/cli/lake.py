@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.cli._common import add_input, emit_json, load_input
+from ctdkit.cli._common import add_input, emit_json, load_input, number
 
 #: Output keys, in column order (the issue's contract).
 KEYS = (
@@ -38,10 +38,17 @@ def register(sub: Any) -> None:
     add_input(p, builtin=False)
     p.add_argument("--bathymetry", metavar="FILE.bth", help="hypsography for Schmidt stability")
     p.add_argument(
-        "--mixed-cutoff", type=float, default=1.0, metavar="DEGC", help="mixed below this range"
+        "--mixed-cutoff",
+        type=number(lo=0),
+        default=1.0,
+        metavar="DEGC",
+        help="mixed below this temperature range [°C] (1.0)",
     )
     p.add_argument(
-        "--nonseasonal", action="store_true", help="strongest gradient, not the seasonal peak"
+        "--nonseasonal",
+        action="store_true",
+        help="thermocline and metalimnion around the strongest density gradient, not the "
+        "seasonal peak (rLakeAnalyzer seasonal=FALSE)",
     )
     fmt = p.add_mutually_exclusive_group(required=True)
     fmt.add_argument("--json", action="store_true", help="JSON list of rows on stdout")
@@ -56,11 +63,10 @@ def rows(ds: Any, bathymetry: Any = None, **kwargs: Any) -> list[dict[str, Any]]
 
     out = lake_descriptors(ds, bathymetry=bathymetry, **kwargs)
     n = int(np.prod([out.sizes[d] for d in out["thermocline_depth"].dims], dtype=int))
-    times = (
-        np.atleast_1d(out["time"].values).astype("datetime64[s]").astype(str)
-        if "time" in out.coords
-        else [None] * n
-    )
+    if "time" in out.coords:
+        times = np.atleast_1d(out["time"].values).astype("datetime64[s]").astype(str)
+    else:  # one cast: its start time from the header (a .cnv's NMEA/system time)
+        times = [_start_time(out.attrs.get("start_time")) if n == 1 else None] * n
     table: list[dict[str, Any]] = []
     cols = {k: np.atleast_1d(out[k].values).ravel() for k in KEYS[1:] if k in out}
     for i in range(n):
@@ -68,6 +74,16 @@ def rows(ds: Any, bathymetry: Any = None, **kwargs: Any) -> list[dict[str, Any]]
         row.update({k: float(v[i]) for k, v in cols.items()})
         table.append(row)
     return table
+
+
+def _start_time(value: Any) -> str | None:
+    """``start_time`` attribute as ``YYYY-MM-DDTHH:MM:SS`` (UTC), or None."""
+    if value is None:
+        return None
+    try:
+        return str(np.datetime64(str(value).strip().rstrip("Z"), "s"))
+    except ValueError:
+        return None
 
 
 def run(args: argparse.Namespace) -> int:

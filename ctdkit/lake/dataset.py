@@ -7,11 +7,12 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from ctdkit._files import names_source
 from ctdkit.lake import kernels
 from ctdkit.lake.bathymetry import Bathymetry
-from ctdkit.profile import add_history, vertical_dim
+from ctdkit.profile import add_history, profile_arrays
 
-__all__ = ["DESCRIPTORS", "lake_descriptors"]
+__all__ = ["DESCRIPTORS", "lake_descriptors", "warn_if_salty"]
 
 #: Output variables of :func:`lake_descriptors` with their units and meaning.
 DESCRIPTORS = {
@@ -24,50 +25,7 @@ DESCRIPTORS = {
 }
 
 
-def profile_arrays(ds: xr.Dataset, variable: str = "temperature") -> tuple[np.ndarray, np.ndarray]:
-    """``(depth, values)`` of a profile Dataset with the vertical axis last.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        A ctdkit profile (dimension ``depth`` with its coordinate, or ``sample``
-        with a ``depth`` variable).
-    variable : str, default "temperature"
-        The variable to return.
-
-    Returns
-    -------
-    depth, values : numpy.ndarray
-        ``depth`` 1-D for binned data (shared), else the shape of ``values``.
-
-    Raises
-    ------
-    KeyError
-        If ``variable`` or ``depth`` is missing.
-
-    Examples
-    --------
-    >>> import ctdkit
-    >>> ds = ctdkit.make_profile(depth=[0.0, 1.0], temperature=[10.0, 9.0])
-    >>> z, t = profile_arrays(ds)
-    >>> z.tolist(), t.tolist()
-    ([0.0, 1.0], [10.0, 9.0])
-    """
-    if variable not in ds:
-        raise KeyError(
-            f"variable {variable!r} not in the Dataset; found {sorted(map(str, ds.data_vars))}"
-        )
-    vdim = vertical_dim(ds)
-    da = ds[variable].transpose(..., vdim)
-    if "depth" not in ds.variables:
-        raise KeyError("the Dataset has no depth (a coordinate or variable) [m]")
-    depth = ds["depth"]
-    if depth.dims == (vdim,):
-        return np.asarray(depth.values, float), np.asarray(da.values, float)
-    z = depth.broadcast_like(da).transpose(*da.dims)
-    return np.asarray(z.values, float), np.asarray(da.values, float)
-
-
+@names_source
 def lake_descriptors(
     ds: xr.Dataset,
     *,
@@ -101,10 +59,20 @@ def lake_descriptors(
         One value per profile of each of :data:`DESCRIPTORS` (CF units in the
         attributes), with ``time`` when ``ds`` has it, and a ``history`` line.
 
+    Warns
+    -----
+    CtdkitWarning
+        The median ``salinity`` of ``ds`` is above 1 (sea or brackish water): the
+        descriptors use fresh-water density from temperature alone, so on a
+        seawater cast they describe temperature, not the density structure
+        (use :func:`ctdkit.ocean.derive` and :func:`ctdkit.ocean.mixed_layer`).
+
     Notes
     -----
     Every descriptor is the rLakeAnalyzer function of the same name
     (:mod:`ctdkit.lake.kernels`), applied to the valid levels of each profile.
+    Density is fresh water's (:func:`ctdkit.lake.water_density`), as in
+    rLakeAnalyzer: salinity is not used.
 
     Examples
     --------
@@ -114,7 +82,12 @@ def lake_descriptors(
     >>> round(float(out["thermocline_depth"]), 2), round(float(out["metalimnion_bottom"]), 2)
     (3.35, 6.44)
     """
-    z, t = profile_arrays(ds, variable)
+    t, z, tdims = profile_arrays(ds, variable)  # validated; depth broadcast to t
+    warn_if_salty(
+        ds,
+        "the lake descriptors use fresh-water density from temperature alone (rLakeAnalyzer); "
+        "for sea water use ctdkit derive / ctdkit.ocean.mixed_layer",
+    )
     th = kernels.thermocline_depth(z, t, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
     md = kernels.metalimnion_depths(z, t, slope=slope, seasonal=seasonal, mixed_cutoff=mixed_cutoff)
     values: dict[str, Any] = {
@@ -128,8 +101,7 @@ def lake_descriptors(
         values["schmidt_stability"] = kernels.schmidt_stability(
             z, t, bathymetry.depth, bathymetry.area
         )
-    vdim = vertical_dim(ds)
-    dims = tuple(d for d in ds[variable].transpose(..., vdim).dims if d != vdim)
+    dims = tuple(tdims[:-1])
     out = xr.Dataset()
     for name in DESCRIPTORS:
         if name in values:
@@ -152,3 +124,47 @@ def lake_descriptors(
         f"mixed_cutoff={mixed_cutoff} degC, slope={slope} kg m-4"
         + (", with bathymetry)" if bathymetry is not None else ")"),
     )
+
+
+def warn_if_salty(ds: xr.Dataset, what: str) -> None:
+    """Warn, saying ``what``, when the median salinity of ``ds`` exceeds 1 (sea water).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A profile; nothing happens without a ``salinity`` variable [PSS-78].
+    what : str
+        What treats the water as fresh, and what to use instead (the message).
+
+    Warns
+    -----
+    CtdkitWarning
+        Median salinity > 1, naming the file ``ds`` was read from.
+
+    Examples
+    --------
+    >>> import warnings, ctdkit
+    >>> ds = ctdkit.make_profile(depth=[0.0, 10.0], temperature=[15.0, 14.0], salinity=[35, 35])
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     warn_if_salty(ds, "freshwater=True sets S_A = 0")
+    >>> str(w[0].message)
+    'median salinity 35, sea water: freshwater=True sets S_A = 0'
+    """
+    if "salinity" not in ds.variables:
+        return
+    s = np.asarray(ds["salinity"].values, float)
+    if not np.isfinite(s).any():
+        return
+    median = float(np.nanmedian(s))
+    if median > 1.0:
+        import warnings
+
+        from ctdkit.exceptions import CtdkitWarning
+
+        source = ds.attrs.get("source_file")
+        warnings.warn(
+            f"{source + ': ' if source else ''}median salinity {median:.4g}, sea water: {what}",
+            CtdkitWarning,
+            stacklevel=3,
+        )

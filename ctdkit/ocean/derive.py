@@ -7,12 +7,16 @@ from typing import Any, Literal
 import numpy as np
 import xarray as xr
 
+from ctdkit._files import names_source
 from ctdkit._validation import check_choice
 from ctdkit.ocean import mld as _mld
 from ctdkit.ocean import teos10
 from ctdkit.profile import add_history, vertical_dim
 
-__all__ = ["DERIVED", "derive", "mixed_layer"]
+__all__ = ["DERIVED", "LEG_SPAN", "derive", "mixed_layer"]
+
+#: Vertical excursion [m] above which a raw cast's descent and ascent both count as legs.
+LEG_SPAN = 2.0
 
 #: Variables :func:`derive` adds, with their CF attributes.
 DERIVED: dict[str, dict[str, str]] = {
@@ -60,11 +64,13 @@ def _position(ds: xr.Dataset, name: str, given: float | None, like: xr.DataArray
         raise ValueError(
             f"derive needs the cast's {name} [{'°N' if name == 'latitude' else '°E'}] and the "
             f"Dataset has none (no {name!r} variable or attribute): pass {name}=... "
-            f"(CLI: --{name}); ctdkit never assumes a position for TEOS-10"
+            f"(CLI: --{name}); ctdkit never assumes a position for TEOS-10 (a lake: "
+            "freshwater=True, CLI --freshwater)"
         )
     return float(value)
 
 
+@names_source
 def derive(
     ds: xr.Dataset,
     *,
@@ -153,6 +159,9 @@ def derive(
         raise ValueError("derive needs 'pressure' [dbar] or 'depth' [m]; the Dataset has neither")
     out = ds.copy()
     if freshwater:
+        from ctdkit.lake import warn_if_salty
+
+        warn_if_salty(ds, "freshwater=True (--freshwater) sets S_A = 0 and ignores it")
         sa = np.zeros_like(t)
         steps.append("fresh water: SA = 0")
     else:
@@ -209,12 +218,29 @@ def derive(
         if comment:
             out["n_squared"].attrs["comment"] = comment
         out["pressure_interface"] = xr.DataArray(
-            pm, dims=idims, attrs={"long_name": "Pressure between levels", "units": "dbar"}
+            pm,
+            dims=idims,
+            attrs={
+                "standard_name": "sea_water_pressure",
+                "long_name": "Pressure between levels (gsw.Nsquared's p_mid)",
+                "units": "dbar",
+            },
         )
         if vdim in ds.coords and ds[vdim].ndim == 1:  # binned data: the interface depths
             zc = np.asarray(ds[vdim].values, float)
             out = out.assign_coords(
-                {idims[-1]: (idims[-1], 0.5 * (zc[1:] + zc[:-1]), {"units": "m"})}
+                {
+                    idims[-1]: (
+                        idims[-1],
+                        0.5 * (zc[1:] + zc[:-1]),
+                        {
+                            "standard_name": "depth",
+                            "long_name": "Depth midway between levels (where N2 is)",
+                            "units": "m",
+                            "positive": "down",
+                        },
+                    )
+                }
             )
     return add_history(
         out,
@@ -224,6 +250,7 @@ def derive(
     )
 
 
+@names_source
 def mixed_layer(
     ds: xr.Dataset,
     *,
@@ -258,6 +285,13 @@ def mixed_layer(
         ``mixed_layer_depth`` [m] per cast, with the coordinate
         ``mld_reference_depth`` [m] (the depth that served as reference).
 
+    Raises
+    ------
+    ValueError
+        A raw cast holding both a down- and an up-leg (each over more than
+        :data:`LEG_SPAN` m): the two legs' samples would be sorted together
+        into one profile.  Pass one leg (:func:`ctdkit.select_leg`) or bin it.
+
     Examples
     --------
     >>> import ctdkit
@@ -278,6 +312,8 @@ def mixed_layer(
     if depth is None:
         raise ValueError("mixed_layer needs 'depth' [m]")
     z = np.asarray(depth.broadcast_like(da).transpose(*da.dims).values, float)
+    if vdim != "depth":
+        _refuse_two_legs(z)
     res = _mld.mld_threshold(
         z,
         da.values,
@@ -306,3 +342,21 @@ def mixed_layer(
             "n_shallow_reference": int(np.sum(res.shallow_reference)),
         },
     )
+
+
+def _refuse_two_legs(z: np.ndarray) -> None:
+    """Raise if a raw profile (vertical axis last) goes down and back up by > LEG_SPAN m."""
+    rows = z.reshape(-1, z.shape[-1]) if z.ndim else z.reshape(1, 1)
+    for i, row in enumerate(rows):
+        row = row[np.isfinite(row)]
+        if row.size < 3:
+            continue
+        k = int(np.argmax(row))
+        down, up = row[k] - row[: k + 1].min(), row[k] - row[k:].min()
+        if down > LEG_SPAN and up > LEG_SPAN:
+            where = f"profile {i}: " if rows.shape[0] > 1 else ""
+            raise ValueError(
+                f"mixed_layer: {where}the raw cast goes down {down:.1f} m and back up "
+                f"{up:.1f} m (two legs); pass one leg (ctdkit.select_leg(ds, 'down')) or "
+                "bin it, else both legs' samples are sorted into one profile"
+            )
