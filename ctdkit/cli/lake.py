@@ -63,8 +63,9 @@ def rows(ds: Any, bathymetry: Any = None, **kwargs: Any) -> list[dict[str, Any]]
 
     out = lake_descriptors(ds, bathymetry=bathymetry, **kwargs)
     n = int(np.prod([out.sizes[d] for d in out["thermocline_depth"].dims], dtype=int))
+    times: list[str | None]
     if "time" in out.coords:
-        times = np.atleast_1d(out["time"].values).astype("datetime64[s]").astype(str)
+        times = list(np.atleast_1d(out["time"].values).astype("datetime64[s]").astype(str))
     else:  # one cast: its start time from the header (a .cnv's NMEA/system time)
         times = [_start_time(out.attrs.get("start_time")) if n == 1 else None] * n
     table: list[dict[str, Any]] = []
