@@ -348,24 +348,25 @@ def test_figures_are_written_atomically(tmp_path, monkeypatch):
     """A PNG write that fails half-way (disk full) keeps the earlier PNG and leaves no temp file."""
     import errno
 
-    import ctdkit.plot
+    import matplotlib.figure
+
     from ctdkit.exceptions import WriteError
 
-    real_save = ctdkit.plot.save
+    real_savefig = matplotlib.figure.Figure.savefig
     names = [f.filename for f in reproduce(None, only="chapter4", progress=False).figures]
     earlier = tmp_path / names[1]
     earlier.write_bytes(b"earlier PNG")
     calls = []
 
-    def failing_save(drawn, path, *, dpi=120):
+    def failing_savefig(self, path, **kw):  # the second figure fails half-way
         calls.append(path)
         if len(calls) == 2:
             with open(path, "wb") as fh:
                 fh.write(b"half a PNG")
             raise OSError(errno.ENOSPC, "No space left on device")
-        return real_save(drawn, path, dpi=dpi)
+        return real_savefig(self, path, **kw)
 
-    monkeypatch.setattr(ctdkit.plot, "save", failing_save)
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", failing_savefig)
     with pytest.raises(WriteError, match=rf"cannot write .*{names[1]}: disk full"):
         reproduce(tmp_path, only="chapter4", progress=False)
     assert earlier.read_bytes() == b"earlier PNG"

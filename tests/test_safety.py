@@ -648,3 +648,63 @@ def test_glider_netcdf_with_bad_cf_attributes_names_the_file(shared_data, tmp_pa
         nc.variables[var].setncattr(name, value)
     with pytest.raises(FileFormatError, match=f"glider.nc: .*{re.escape(msg)}"):
         ctdkit.read(path)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ("gradient", "--profile", "thesis-parabola"),
+        ("replay", "--profile", "tanh", "--duration", "2", "--dt", "0.01"),
+    ],
+)
+def test_cli_plot_refuses_an_existing_figure(capsys, tmp_path, argv):
+    # --plot is an output like --out: refused unless --overwrite, before any work
+    png = tmp_path / "figure.png"
+    png.write_bytes(b"an earlier figure")
+    status, _, err = cli(capsys, *argv, "--plot", png)
+    assert status == 1
+    one_line_error(err, str(png), "--overwrite")
+    assert png.read_bytes() == b"an earlier figure"
+    status, _, err = cli(capsys, *argv, "--plot", png, "--overwrite")
+    assert status == 0, err
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_plot_save_is_atomic(tmp_path, monkeypatch):
+    # a figure that fails half-way leaves the earlier file and no temporary file
+    import matplotlib.figure
+
+    from ctdkit.plot import save
+
+    png = tmp_path / "f.png"
+    png.write_bytes(b"old")
+    fig = matplotlib.figure.Figure()
+    fig.add_subplot().plot([0, 1])
+
+    def broken(self, path, **kw):
+        Path(path).write_bytes(b"half")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", broken)
+    with pytest.raises(WriteError, match="disk full|space"):
+        save(fig, str(png))
+    assert png.read_bytes() == b"old" and sorted(p.name for p in tmp_path.iterdir()) == ["f.png"]
+
+
+def test_reproduce_api_keeps_an_earlier_report(tmp_path):
+    (tmp_path / "REPORT.md").write_text("earlier")
+    with pytest.raises(OutputExistsError, match="REPORT.md"):
+        ctdkit.thesis.reproduce(tmp_path, only="chapter4", progress=False)
+    assert (tmp_path / "REPORT.md").read_text() == "earlier"
+
+
+def test_replay_api_is_bounded_too():
+    # the caps hold for Python callers, not only for the command line
+    from ctdkit.esc import ESCConfig, replay
+
+    with pytest.raises(LimitExceededError, match="max_replay_steps"):
+        replay("tanh", ESCConfig(dt=1e-3), duration=1e9)
+    with pytest.raises(LimitExceededError, match="max_depth_m"):
+        replay("tanh", ESCConfig(z_bottom=1e9), duration=1.0)
+    with pytest.raises(ValueError, match="finite"):
+        replay("tanh", ESCConfig(), duration=float("inf"))

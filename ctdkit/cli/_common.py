@@ -245,7 +245,9 @@ def _inputs(args: argparse.Namespace) -> list[Any]:
 
 
 def check_out(args: argparse.Namespace, *paths: str | None) -> None:
-    """Check the outputs ``paths`` (default ``--out``) before any work: exists, is an input.
+    """Check the outputs ``paths`` (default ``--out`` and ``--plot``) before any work.
+
+    An output that exists (without ``--overwrite``) or is one of the inputs is refused.
 
     Raises :class:`~ctdkit.exceptions.OutputExistsError` (an existing output
     without ``--overwrite``, or an input) or
@@ -253,7 +255,7 @@ def check_out(args: argparse.Namespace, *paths: str | None) -> None:
     """
     from ctdkit._files import check_output
 
-    for path in paths or (getattr(args, "out", None),):
+    for path in paths or (getattr(args, "out", None), getattr(args, "plot", None)):
         if path:
             check_output(path, inputs=_inputs(args), overwrite=getattr(args, "overwrite", False))
 

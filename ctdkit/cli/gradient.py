@@ -7,7 +7,15 @@ from typing import Any
 
 import numpy as np
 
-from ctdkit.cli._common import COUNT, POSITIVE, add_common, add_input, emit_json
+from ctdkit.cli._common import (
+    COUNT,
+    POSITIVE,
+    add_common,
+    add_input,
+    add_overwrite,
+    check_out,
+    emit_json,
+)
 from ctdkit.cli.prepare import load_cast
 
 
@@ -61,6 +69,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--table", action="store_true", help="also print (or put in JSON) the profile")
     p.add_argument("--plot", metavar="PNG", help="save a plot of the gradient profile")
+    add_overwrite(p)
     add_common(p)
     p.set_defaults(func=run)
 
@@ -69,6 +78,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit gradient``."""
     import ctdkit
 
+    check_out(args)
     ds = load_cast(args)
     if args.despike:
         ds = ctdkit.despike(ds, args.variable)

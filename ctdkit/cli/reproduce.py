@@ -49,7 +49,12 @@ def run(args: argparse.Namespace) -> int:
     if Path(args.out).is_dir():  # a folder of an earlier run: its results are not replaced
         check_out(args, *(str(Path(args.out) / n) for n in ("results.json", "REPORT.md")))
     result = reproduce(
-        args.out, only=args.only, data=args.data, seed=args.seed, realisations=args.realisations
+        args.out,
+        only=args.only,
+        data=args.data,
+        seed=args.seed,
+        realisations=args.realisations,
+        overwrite=args.overwrite,
     )
     if args.json:
         emit_json(result.to_dict())

@@ -6,7 +6,16 @@ import argparse
 import os
 from typing import Any
 
-from ctdkit.cli._common import COUNT, SEED, add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import (
+    COUNT,
+    SEED,
+    add_common,
+    add_input,
+    add_overwrite,
+    check_out,
+    emit_json,
+    load_input,
+)
 
 #: Built-in profiles of the thesis spacing study (§5.1.2) and the sensor-count default.
 STUDY_PROFILES = ("logistic", "tanh")
@@ -29,6 +38,7 @@ def register(sub: Any) -> None:
             action.metavar = "NAME|FILE"
             action.help = "a built-in profile NAME (ctdkit.datasets.names()) or a cast FILE"
     p.add_argument("--plot", metavar="PNG", help="draw figures like 5.3/5.4 and 5.7/5.8")
+    add_overwrite(p)
     p.add_argument(
         "--realisations", type=COUNT, default=100, metavar="N", help="noisy realisations (100)"
     )
@@ -76,6 +86,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.realisations < 1:
         raise ValueError(f"--realisations must be >= 1; found {args.realisations}")
+    check_out(args)
     count_prof, study, crossing = _profiles(args)
     count = sensor_count_error(
         count_prof, n_realisations=args.realisations, rng=args.seed, **crossing

@@ -497,6 +497,9 @@ def replay(
     (15.0, 0.224)
     """
     base = ESCConfig() if config is None else config
+    from ctdkit.limits import check_limit  # bounded work (#19): the API, not only the CLI
+
+    check_limit("max_depth_m", base.z_bottom, "z_bottom [m]")  # before a field is built
     field = make_field(
         source, base, duration=2500.0 if duration is None else duration, leg=leg,
         time_varying=time_varying,
@@ -603,9 +606,13 @@ def _run_mission(
 ) -> tuple[Plant, xr.Dataset | None]:
     """Run the mission phases of fig. 3.5 through the kernel."""
     check_choice(mission, "mission", MISSIONS)
-    if not duration > 0:
-        raise ValueError(f"duration must be > 0 [s]; found {duration!r}")
+    if not duration > 0 or not np.isfinite(duration):
+        raise ValueError(f"duration must be finite and > 0 [s]; found {duration!r}")
+    from ctdkit.limits import check_limit
+
     dt = config.dt
+    check_limit("max_replay_steps", duration / dt, f"duration {duration:.10g} s / dt {dt:g} s")
+    check_limit("max_depth_m", config.z_bottom, "z_bottom [m]")
     n_total = int(round(duration / dt))
     stride = max(1, int(round(record_dt / dt)))
     if start_depth is not None and not np.isfinite(float(start_depth)):

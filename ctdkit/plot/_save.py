@@ -11,6 +11,9 @@ def save(drawn: Any, path: str, *, dpi: int = 120) -> str:
     """Save the figure that ``drawn`` (an Axes, an array of Axes or a Figure) belongs to.
 
     The figure is closed afterwards, so batch scripts do not accumulate open figures.
+    The file is written atomically (a temporary file renamed into place), so a
+    failed write leaves the old file or nothing; an existing file is replaced
+    (the command line refuses it first unless ``--overwrite``).
 
     Parameters
     ----------
@@ -34,6 +37,12 @@ def save(drawn: Any, path: str, *, dpi: int = 120) -> str:
     else:
         first = np.ravel(np.asarray(drawn, dtype=object))[0]
         fig = first.figure
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
+    from ctdkit._files import write_atomic
+
+    try:
+        write_atomic(
+            path, lambda tmp: fig.savefig(tmp, dpi=dpi, bbox_inches="tight"), overwrite=True
+        )
+    finally:
+        plt.close(fig)
     return path

@@ -51,6 +51,7 @@ def reproduce(
     seed: int = 0,
     realisations: int = 100,
     progress: bool | None = None,
+    overwrite: bool = False,
 ) -> ReproduceResult:
     """Regenerate the thesis's figures and tables; write them to ``out`` when given.
 
@@ -68,6 +69,9 @@ def reproduce(
         Noisy realisations of the chapter-5 studies (thesis: 100).
     progress : bool, optional
         tqdm bar over the steps on stderr; default: only when stderr is a terminal.
+    overwrite : bool, default False
+        Replace the ``results.json`` and ``REPORT.md`` of an earlier run in ``out``
+        (otherwise :class:`~ctdkit.exceptions.OutputExistsError`).
 
     Returns
     -------
@@ -99,6 +103,11 @@ def reproduce(
         from ctdkit._files import make_output_folder  # a file of that name: one-line error
 
         out_path = make_output_folder(out)
+        if not overwrite:  # an earlier run's results are not replaced silently
+            from ctdkit._files import check_output
+
+            for name in ("results.json", "REPORT.md"):
+                check_output(out_path / name, overwrite=False)
     bar = tqdm(chosen, desc="reproduce", unit="step", disable=not show, file=sys.stderr)
     for _, func in bar:
         ts = time.perf_counter()
@@ -131,14 +140,12 @@ def _with_seconds(res: StepResult, seconds: float) -> StepResult:
 
 
 def _write_figures(figs: Sequence[FigureSpec], out: Path) -> list[str]:
-    """Each figure as a PNG, written atomically (a failed write keeps the earlier PNG)."""
-    from ctdkit._files import write_atomic
+    """Each figure as a PNG (:func:`ctdkit.plot.save` writes atomically)."""
     from ctdkit.plot import plot_figure, save
 
     paths = []
     for f in figs:
-        drawn = plot_figure(f)
         path = out / f.filename
-        write_atomic(path, lambda tmp, drawn=drawn: save(drawn, str(tmp), dpi=90), overwrite=True)
+        save(plot_figure(f), str(path), dpi=90)
         paths.append(str(path))
     return paths

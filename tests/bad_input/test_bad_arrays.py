@@ -209,7 +209,7 @@ def test_fit_bad_inputs():
 
 
 def test_esc_bad_inputs():
-    with pytest.raises(ValueError, match="duration must be > 0"):
+    with pytest.raises(ValueError, match="duration must be (finite and )?> 0"):
         replay("thesis-parabola", duration=float("nan"))
     with pytest.raises(ValueError, match="start_depth must be a finite depth"):
         replay("thesis-parabola", duration=10, start_depth=float("inf"))
