@@ -126,18 +126,24 @@ def depth_to_pressure(depth: ArrayLike, latitude: float) -> FloatArray:
     return np.asarray(gsw.p_from_z(-z, lat), dtype=np.float64)
 
 
-def add_history(ds: xr.Dataset, line: str) -> xr.Dataset:
-    """Return ``ds`` with ``line`` appended to ``attrs['history']`` (UTC time-stamped).
+def add_history(ds: xr.Dataset, line: str, *more: str) -> xr.Dataset:
+    """Return ``ds`` with ``line`` (and ``more`` lines) appended to ``attrs['history']``.
+
+    Each line is UTC time-stamped; the Dataset is copied once, whatever the
+    number of lines.
 
     Examples
     --------
     >>> import xarray as xr
     >>> add_history(xr.Dataset(), "made").attrs["history"].endswith("made")
     True
+    >>> add_history(xr.Dataset(), "read", "checked").attrs["history"].count("ctdkit:")
+    2
     """
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    lines = [f"{stamp} ctdkit: {text}" for text in (line, *more)]
     old = ds.attrs.get("history", "")
-    new = f"{old}\n{stamp} ctdkit: {line}" if old else f"{stamp} ctdkit: {line}"
+    new = "\n".join([old, *lines] if old else lines)
     out = ds.copy()
     out.attrs = {**ds.attrs, "history": new}
     return out

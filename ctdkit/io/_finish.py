@@ -65,6 +65,6 @@ def finish_cast(
         qc = np.where(missing, 9, 1).astype(np.int8)
         ds["depth_qc"] = ((SAMPLE_DIM,), qc, dict(DEPTH_QC_ATTRS))
         history = [*history, f"{int(missing.sum())} samples without depth kept, depth_qc = 9"]
-    for line in history:
-        ds = add_history(ds, line)
+    if history:
+        ds = add_history(ds, *history)
     return validate_profile(ds)
