@@ -590,3 +590,21 @@ def test_cli_replay_mission_noise_default_bottom(cli, shared_data, tmp_path):
 def test_cli_replay_errors(cli, args, match):
     status, _, err = cli("replay", *args)
     assert status == 1 and match in err
+
+
+def test_field_lookup_of_a_mesh_equals_point_lookups():
+    # a (depth, time) mesh is looked up from the two stored profiles around each time
+    # (the lookup once interpolated every stored time for every point: gigabytes for
+    # a long record, which killed the docs build on fig. 7.9)
+    from ctdkit.esc.environment import field_from_profiles
+
+    rng = np.random.default_rng(3)
+    times = np.sort(rng.uniform(0, 1000, 40))
+    z = np.linspace(0, 30, 31)
+    temp = 20 - np.cumsum(rng.uniform(0, 0.5, (40, 31)), axis=1)
+    f = field_from_profiles(times, z, temp)
+    zz, tt = np.meshgrid(rng.uniform(-2, 32, 17), rng.uniform(-50, 1050, 13))
+    mesh = f(zz, tt)
+    points = np.vectorize(lambda a, b: float(f(a, b)))(zz, tt)
+    assert mesh.shape == zz.shape
+    np.testing.assert_array_equal(mesh, points)

@@ -119,15 +119,14 @@ class Field:
         j = np.minimum(f.astype(np.int64), self.temperature.shape[1] - 2)
         w = f - j
         rows = self.temperature
-        at = rows[:, j] + w * (rows[:, j + 1] - rows[:, j])  # (n_times, ...)
         if self.times.size == 1:
-            return at[0]
+            return rows[0, j] + w * (rows[0, j + 1] - rows[0, j])
         tc = np.clip(t, self.times[0], self.times[-1])
         i = np.clip(np.searchsorted(self.times, tc) - 1, 0, self.times.size - 2)
         u = (tc - self.times[i]) / (self.times[i + 1] - self.times[i])
-        idx = np.indices(z.shape)
-        ta = at[(i, *idx)]
-        tb = at[(i + 1, *idx)]
+        # only the two stored profiles around each query time (not every time: memory)
+        ta = rows[i, j] + w * (rows[i, j + 1] - rows[i, j])
+        tb = rows[i + 1, j] + w * (rows[i + 1, j + 1] - rows[i + 1, j])
         return ta + u * (tb - ta)
 
     def rescaled(self, time_scale: float) -> Field:

@@ -122,7 +122,8 @@ def plot_replay_section(result: Any, axes: Any = None) -> Any:
     inside = (f.depth >= cfg.z_top - cfg.dist - 1) & (f.depth <= cfg.z_bottom + cfg.dist + 1)
     z = f.depth[inside]
     times = f.times[(f.times >= t[0]) & (f.times <= t[-1])]
-    grid_t = np.unique(np.r_[t[0], times, t[-1]]) if times.size < 400 else times
+    times = times[:: max(1, -(-times.size // 300))]  # at most 300 columns: a screen's worth
+    grid_t = np.unique(np.r_[t[0], times, t[-1]])
     zz, tg = np.meshgrid(z, grid_t)
     temp = f(zz, tg)
     mesh = ax_s.pcolormesh(grid_t * scale, z, temp.T, shading="nearest", cmap="RdYlBu_r")
