@@ -67,9 +67,14 @@ def repeated_real(path: Path, n_total: int) -> tuple[np.ndarray, np.ndarray]:
     return zz, np.tile(t, reps)
 
 
-def dataset_path(z: np.ndarray, t: np.ndarray, leg: str, max_run: int | None = None):
+def dataset_path(
+    z: np.ndarray, t: np.ndarray, leg: str, max_run: int | None = None, prepare: bool = False
+):
+    # prepare=False: the same work as the kernels (#18's like-for-like figure); the default
+    # of vertical_gradient on a raw cast also runs ctdkit.prepare (#14), timed on its own row
     ds = ctdkit.make_profile(depth=z, temperature=t)
-    return ctdkit.vertical_gradient(ctdkit.despike(ds, max_run=max_run), "bin", leg=leg)
+    despiked = ctdkit.despike(ds, max_run=max_run)
+    return ctdkit.vertical_gradient(despiked, "bin", leg=leg, prepare=prepare)
 
 
 def kernel_path(z: np.ndarray, t: np.ndarray, max_run: int | None = None):
@@ -101,6 +106,9 @@ def run(name: str, z: np.ndarray, t: np.ndarray, repeats: int, max_run: int | No
             ),
             "Dataset: same, leg='auto' (legs found, first down-leg binned)": timed(
                 lambda: dataset_path(z, t, "auto", max_run), repeats
+            ),
+            "Dataset: the default on a raw cast (+ ctdkit.prepare, #14), leg='all'": timed(
+                lambda: dataset_path(z, t, "all", max_run, prepare=True), repeats
             ),
             "legs.find_legs alone": timed(lambda: legs.find_legs(z), repeats),
         }

@@ -124,9 +124,9 @@ def vertical_gradient(
     (0.225, 15.0)
     """
     check_choice(method, "method", ("auto", *GRADIENT_METHODS))
-    raw = is_raw_cast(ds)
+    raw = is_raw_cast(ds) if prepare is None or method == "auto" else None  # (not free)
     if prepare is None:
-        prepare = raw and PREPARE_FLAG not in ds.variables
+        prepare = bool(raw) and PREPARE_FLAG not in ds.variables
     if prepare:  # a leg asked for by name: only what is bad in every leg
         chosen = leg == "auto"
         ds = prepare_cast(ds, surface_soak=chosen, down_leg=chosen, loops=chosen)

@@ -282,9 +282,14 @@ def clean(
     array([10., nan, 10.])
     """
     flags = _flags_of(ds, variable)
-    bad = (flags.astype(np.int64) & _reason_mask(reasons)) != 0
+    mask = _reason_mask(reasons)
     out = ds.copy()
-    out[variable] = ds[variable].where(~bad)
+    data = ds[variable]
+    if flags.dtype == np.uint8 and isinstance(data.data, np.ndarray) and flags.dims == data.dims:
+        bad = (flags.values & np.uint8(mask)) != 0  # in memory: no int64 copy, no alignment
+        out[variable] = data.copy(data=np.where(bad, np.nan, data.values))
+    else:  # other flag types, dask-backed data: xarray's lazy, aligned path
+        out[variable] = data.where((flags.astype(np.int64) & mask) == 0)
     return out
 
 
