@@ -17,6 +17,7 @@ from ctdkit.analytic import SigmoidProfile
 from ctdkit.exceptions import CtdkitError
 from ctdkit.fit import JSON_KEYS, ThermoclineFit, fitted_dataset
 from ctdkit.thermocline import MODELS, cubic_max_gradient, fit_arrays, initial_guess
+from ctdkit.thermocline.api import JSON_EXTRA
 
 SIX = MODELS["six-parameter"]
 
@@ -336,7 +337,7 @@ def test_not_converged_is_reported():
     t = SIX.temperature(z[None, :], **SIX._kw(six_pub()))[0]
     fit = fit_thermocline(z, t + 0.05 * np.sin(z), max_iter=1)
     assert not fit.success
-    assert fit.message == "did not converge in 1 iterations"
+    assert fit.message.startswith("did not converge: ") and "or 1 iterations used" in fit.message
 
 
 def test_bad_arguments():
@@ -434,7 +435,7 @@ def test_single_result_is_frozen_with_scalars():
         fit.rmse = 0.0  # type: ignore[misc]
     assert fit.predict(12.0) == pytest.approx(datasets.analytic("asymmetric").temperature(12.0))
     assert fit.gradient(12.0) == pytest.approx(0.225, rel=1e-4)
-    assert set(fit.summary()) == set(JSON_KEYS["six-parameter"])
+    assert set(JSON_KEYS["six-parameter"]) < set(fit.summary())
     out = fitted_dataset(datasets.load("asymmetric"), fit)
     assert "temperature_fit" in out and out["z_max_gradient"].ndim == 0
 
@@ -486,14 +487,14 @@ def test_window_stops_at_the_valley_before_a_neighbouring_step():
     g = initial_guess(z, t)
     assert g.z_max[0] == pytest.approx(26.0) and np.isneginf(g.step_top[0])
     assert 28.0 <= g.step_bottom[0] <= 31.0  # the valley between the steps
-    fit = fit_arrays(z, t)
+    fit = fit_arrays(z, t, column=False)  # the window of the peak stage
     zm = fit.values[0, fit.names.index("z_max_gradient")]
     assert fit.success[0] and zm == pytest.approx(26.0, abs=0.5)
     # window: one thermocline span plus eight levels above the top, down to the valley
     pad = (g.z_bottom[0] - g.z_top[0]) + 8 * 0.5
     assert fit.n[0] == ((z >= g.z_top[0] - pad) & (z <= g.step_bottom[0])).sum() == 19
     # a robust loss (spikes) keeps the uncut window
-    assert fit_arrays(z, t, loss="soft_l1").n[0] == 27
+    assert fit_arrays(z, t, loss="soft_l1", column=False).n[0] == 27
 
 
 def test_smooth_noisy_thermoclines_have_no_steps_and_no_held_peaks():
@@ -525,7 +526,7 @@ def test_held_peaks_stay_by_the_binned_maximum():
             t = t - rng.uniform(0.3, 0.8) / 2 * (1 + np.tanh((z - z0 - gaps[: j + 1].sum()) / h))
         casts.append(t + rng.normal(0.0, 0.003, z.size))
     t = np.stack(casts)
-    held, free = fit_arrays(z, t), fit_arrays(z, t, anchor=None)
+    held, free = fit_arrays(z, t, column=False), fit_arrays(z, t, anchor=None, column=False)
     assert not (free.status == 6).any()
     h = held.status == 6
     assert 8 <= h.sum() <= 20, h.sum()
@@ -625,7 +626,7 @@ def test_real_casts_with_a_thermocline(shared_data, rel, variable):
     p = fit.params
     assert abs(p["z_max_gradient"] - _reference(ds, variable)) <= 1.0
     assert p["z_top"] < p["z_max_gradient"] < p["z_bottom"]
-    assert fit.rmse < 0.1
+    assert fit.rmse_peak < 0.1
     # the gradient peaks at z_max: max_gradient above both layer gradients
     assert p["max_gradient"] > max(p["gradient_above"], p["gradient_below"])
 
@@ -639,15 +640,17 @@ def test_real_cast_staircase_window(shared_data):
     z, t = ds["depth"].values, ds["temperature_2"].values
     g = initial_guess(z, t)
     assert 63.0 < g.step_top[0] < 64.5 and g.step_bottom[0] > 80.0
-    fit = fit_thermocline(ds, variable="temperature_2")
+    fit = fit_thermocline(ds, variable="temperature_2", column=False)
     assert fit.n == 18 and fit.rmse == pytest.approx(0.047, abs=0.003)
     assert fit.params["z_max_gradient"] == pytest.approx(69.1, abs=0.2)
-    wide = fit_thermocline(ds, variable="temperature_2", depth_range=(55.4, 81.8), window=None)
+    wide = fit_thermocline(
+        ds, variable="temperature_2", depth_range=(55.4, 81.8), window=None, column=False
+    )
     assert wide.rmse == pytest.approx(0.130, abs=0.005)
     # the same peak: the window changes the layers, not the thermocline
     assert wide.params["z_max_gradient"] == pytest.approx(fit.params["z_max_gradient"], abs=0.1)
     # a robust loss means spikes, which cannot be told from fine structure: no cut
-    robust = fit_thermocline(ds, variable="temperature_2", loss="soft_l1")
+    robust = fit_thermocline(ds, variable="temperature_2", loss="soft_l1", column=False)
     assert robust.n == 27
 
 
@@ -658,18 +661,18 @@ def test_real_cast_held_peak(shared_data):
     # residuals (0.089 °C) are 9 times the noise of the cast, so the fit is refitted with
     # the peak held within one bin (1 m) of the binned maximum, for 2 % more RMSE.
     ds = _read(shared_data, "ctd/CTD_with_sigma_e00.cnv")
-    free = fit_thermocline(ds, anchor=None)
+    free = fit_thermocline(ds, anchor=None, column=False)
     assert free.success and free.message == "converged"
     assert free.params["z_max_gradient"] == pytest.approx(42.6, abs=0.2)
     assert free.stderr["z_max_gradient"] > 5.0
-    fit = fit_thermocline(ds)
+    fit = fit_thermocline(ds, column=False)
     assert fit.success and fit.message.startswith("converged with the peak held")
     z_anchor = initial_guess(ds["depth"].values, ds["temperature"].values).z_anchor[0]
     assert z_anchor == pytest.approx(41.0)
     assert abs(fit.params["z_max_gradient"] - z_anchor) <= 1.0
     assert free.rmse < fit.rmse <= 1.1 * free.rmse
     # restarts: the single start stops in a worse minimum
-    one = fit_thermocline(ds, starts=(1.0,), anchor=None)
+    one = fit_thermocline(ds, starts=(1.0,), anchor=None, column=False)
     assert one.rmse == pytest.approx(0.0998, abs=0.001)
     assert free.rmse == pytest.approx(0.0892, abs=0.001)
 
@@ -680,7 +683,7 @@ def test_real_casts_the_model_does_not_meet(shared_data):
     # 1 m-binned maximum (36.0 m), within a level spacing, so it is not held
     ds = _read(shared_data, "glider/p5420304.nc")
     up = ctdkit.select_leg(ds, "up")
-    fit = fit_thermocline(up)
+    fit = fit_thermocline(up, column=False)
     assert fit.success and fit.message == "converged" and fit.rmse < 0.05
     assert fit.params["z_max_gradient"] == pytest.approx(34.7, abs=0.1)
     assert _reference(up, "temperature") == 36.0
@@ -688,7 +691,7 @@ def test_real_casts_the_model_does_not_meet(shared_data):
     # artefact that holds the 1 m-binned maximum (2 m; MANIFEST: "below 5 m -0.57 at
     # 21.5 m"); the window of the upper step (7-33 m, 14 levels) fits it to 0.052 °C
     ds = _read(shared_data, "argo/D4902337_219.nc")
-    fit = fit_thermocline(ds)
+    fit = fit_thermocline(ds, column=False)
     assert fit.success[0] and fit.rmse[0] < 0.06 and fit.n[0] == 14
     assert 20.0 < fit.params["z_max_gradient"][0] < 21.0
     assert _reference(ds.isel(cast=0), "temperature") == 2.0
@@ -710,7 +713,9 @@ def test_real_argo_cast_is_too_coarse(shared_data):
     assert fit_thermocline(ds, max_rmse=None).success[0]
     top = fit_thermocline(ds, depth_range=(0.0, 60.0), window=None)
     assert not top.success[0]
-    assert top.message[0] == "too few points: 7 valid levels in the fit window, need at least 14"
+    assert top.message[0].startswith(
+        "too few points: 7 valid levels in the fit window, need at least 8"
+    )
 
 
 def test_real_cast_without_thermocline(shared_data):
@@ -726,7 +731,11 @@ def test_cli_json_keys(run_cli, model):
     proc = run_cli("fit", "--profile", "asymmetric", "--model", model, "--json")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout)
-    assert tuple(out) == JSON_KEYS[model]
+    keys = JSON_KEYS[model]
+    assert tuple(out)[: len(keys)] == keys
+    pars = [k for k in keys if k not in ("rmse", "success")]
+    assert tuple(out)[len(keys) :] == (*(f"{k}_stderr" for k in pars), *JSON_EXTRA)
+    assert out["message"] == "converged" and out["n_levels"] > 0
     assert out["success"] is True
 
 
@@ -782,15 +791,16 @@ def test_noise_estimate_and_adaptive_restart(shared_data):
     # 1.4826·median|Δ²T|/√6 recovers σ = 0.01 °C despite the thermocline
     assert np.median(_noise(t, np.ones_like(t))) == pytest.approx(0.01, rel=0.1)
     # smooth casts that fit to their noise get one start: same result as starts=(1.0,)
-    one, auto = fit_arrays(z, t, starts=(1.0,)), fit_arrays(z, t)
+    one, auto = fit_arrays(z, t, starts=(1.0,), column=False), fit_arrays(z, t, column=False)
     np.testing.assert_array_equal(one.n_iter, auto.n_iter)
     np.testing.assert_array_equal(one.values, auto.values)
     # a cast whose first fit leaves residuals >> noise gets the further starts (pairs
     # of width factors): p5420304 (MANIFEST: down cast 36-39 m) drops from 0.029 to
     # 0.023 °C and its peak moves from 37.4 to 39.3 m
     ds = _read(shared_data, "glider/p5420304.nc")
-    one, auto = fit_thermocline(ds, starts=(1.0,)), fit_thermocline(ds)
-    every = fit_thermocline(ds, restart=None)
+    one = fit_thermocline(ds, starts=(1.0,), column=False)
+    auto = fit_thermocline(ds, column=False)
+    every = fit_thermocline(ds, restart=None, column=False)
     assert one.rmse == pytest.approx(0.0294, abs=0.001)
     assert auto.rmse == pytest.approx(0.0234, abs=0.001)
     assert auto.params["z_max_gradient"] == pytest.approx(39.3, abs=0.1)

@@ -30,10 +30,8 @@ from ctdkit.profile import (
     vertical_dim,
 )
 from ctdkit.thermocline.batch import (
-    MAX_RMSE,
-    STATUS_MESSAGES,
     fit_arrays,
-    min_levels,
+    status_messages,
     succeeded,
 )
 from ctdkit.thermocline.models import DERIVED, ModelName, get_model, param_names
@@ -79,6 +77,8 @@ JSON_KEYS: dict[str, tuple[str, ...]] = {
     ),
 }
 JSON_KEYS["logistic"] = JSON_KEYS["tanh"]
+#: Keys every row also carries: the standard error of each parameter, then these.
+JSON_EXTRA = ("rmse_column", "n_levels", "message")
 
 _UNITS = {
     "surface_temperature": "degree_Celsius",
@@ -139,6 +139,22 @@ class ThermoclineFit:
         The ``cast`` coordinate of a batch (None for one cast).
     attrs : dict
         Fit options and provenance (copied into :meth:`to_dataset`).
+    rmse_peak : float or numpy.ndarray
+        RMS residual of the peak (window) stage [°C].
+    rmse_column : float or numpy.ndarray
+        RMS difference between the drawn model and the 1 m-binned cast from the
+        shallowest level to ``z_bottom + (z_bottom - z_top)`` [°C].
+    column : bool or numpy.ndarray
+        True where the column stage succeeded: every parameter but
+        ``z_max_gradient`` and ``max_gradient`` (from the peak stage) is the column
+        fit's, and ``rmse``/``n`` are over the column.  False: every parameter is
+        the peak window fit's.
+    model_params : dict, optional
+        Parameters of the model that :meth:`predict` and :meth:`gradient` evaluate
+        (the column fit's own; default ``params``).
+    depth_range : (float, float) or (numpy.ndarray, numpy.ndarray)
+        Depths [m] of the shallowest and deepest level of the column fit: the range
+        the model describes (NaN without a column fit).
     """
 
     model: str
@@ -150,6 +166,11 @@ class ThermoclineFit:
     message: Any
     cast: np.ndarray | None = None
     attrs: dict = field(default_factory=dict)
+    rmse_peak: Any = np.nan
+    rmse_column: Any = np.nan
+    column: Any = False
+    model_params: Mapping[str, Any] | None = None
+    depth_range: tuple[Any, Any] = (np.nan, np.nan)
 
     @property
     def is_batch(self) -> bool:
@@ -158,7 +179,8 @@ class ThermoclineFit:
 
     def _pub(self) -> FloatArray:
         mdl = get_model(self.model)
-        cols = [np.atleast_1d(np.asarray(self.params[k], dtype=np.float64)) for k in mdl.params]
+        drawn = self.params if self.model_params is None else self.model_params
+        cols = [np.atleast_1d(np.asarray(drawn[k], dtype=np.float64)) for k in mdl.params]
         return np.stack(cols, axis=-1)
 
     def _call(self, what: str, z: ArrayLike) -> FloatArray:
@@ -184,21 +206,31 @@ class ThermoclineFit:
         return self._call("gradient", z)
 
     def summary(self) -> dict[str, Any] | list[dict[str, Any]]:
-        """The values of :data:`JSON_KEYS` for this model: a dict, or a list for a batch."""
+        """The values of :data:`JSON_KEYS`, ``<param>_stderr`` and :data:`JSON_EXTRA` per cast.
+
+        A dict, or a list of dicts for a batch (what ``ctdkit fit --json`` prints).
+        """
         keys = JSON_KEYS[self.model]
+        pars = [k for k in keys if k not in ("rmse", "success")]
+        extra = {
+            "rmse": self.rmse,
+            "success": self.success,
+            "rmse_column": self.rmse_column,
+            "n_levels": self.n,
+            "message": self.message,
+        }
+        cast: dict[str, Any] = {
+            **{k: extra.get(k, self.params.get(k)) for k in keys},
+            **{f"{k}_stderr": self.stderr[k] for k in pars},
+            **{k: extra[k] for k in JSON_EXTRA},
+        }
+        kinds = {"success": bool, "n_levels": int, "message": str}
 
         def one(i: int | None) -> dict[str, Any]:
-            out: dict[str, Any] = {}
-            for k in keys:
-                if k == "rmse":
-                    v = self.rmse
-                elif k == "success":
-                    v = self.success
-                else:
-                    v = self.params[k]
-                v = v if i is None else np.asarray(v)[i]
-                out[k] = bool(v) if k == "success" else float(v)
-            return out
+            return {
+                k: kinds.get(k, float)(v if i is None else np.asarray(v)[i])
+                for k, v in cast.items()
+            }
 
         if not self.is_batch:
             return one(None)
@@ -228,6 +260,15 @@ class ThermoclineFit:
             {"long_name": "RMS residual", "units": "degree_Celsius"},
         )
         data["n"] = (dims, np.asarray(self.n), {"long_name": "Levels used by the fit"})
+        for k, long in (
+            ("rmse_peak", "RMS residual of the peak (window) fit"),
+            ("rmse_column", "RMS difference of the model and the 1 m-binned cast"),
+        ):
+            data[k] = (
+                dims,
+                np.asarray(getattr(self, k)),
+                {"long_name": long, "units": "degree_Celsius"},
+            )
         data["success"] = (dims, np.asarray(self.success), {"long_name": "Fit succeeded"})
         data["message"] = (
             dims,
@@ -280,32 +321,29 @@ def _kernel(depth, temperature, weights, *, model, **kw):
     z2 = np.broadcast_to(depth, temperature.shape).reshape(t2.shape)
     w2 = None if weights is None else np.broadcast_to(weights, temperature.shape).reshape(t2.shape)
     res = fit_arrays(z2, t2, model, weights=w2, **kw)
-    p = res.values.shape[-1]
-    return (
-        res.values.reshape(*lead, p),
-        res.stderr.reshape(*lead, p),
-        res.rmse.reshape(lead),
-        res.n.reshape(lead),
-        res.status.reshape(lead),
-        res.delta_t.reshape(lead),
-    )
+    msg = status_messages(res)
+    out = []
+    for k, _, _ in _FIELDS:
+        a = msg if k == "message" else getattr(res, k)
+        out.append(a.reshape(lead + a.shape[1:]))
+    return tuple(out)
 
 
-def _messages(
-    status, n, delta_t, rmse, *, need: int, min_delta_t: float, max_iter: int, max_rmse
-) -> np.ndarray:
-    out = np.empty(np.shape(status), dtype=object)
-    for idx in np.ndindex(out.shape):
-        out[idx] = STATUS_MESSAGES[int(status[idx])].format(
-            n=int(n[idx]),
-            need=need,
-            delta_t=float(delta_t[idx]),
-            min_delta_t=min_delta_t,
-            max_iter=max_iter,
-            rmse=float(np.asarray(rmse)[idx]),
-            max_rmse=max_rmse,
-        )
-    return out
+#: Per-cast outputs of the kernel: name, has a ``parameter`` axis, dtype.
+_FIELDS = (
+    ("values", True, np.float64),
+    ("stderr", True, np.float64),
+    ("model_values", True, np.float64),
+    ("rmse", False, np.float64),
+    ("rmse_peak", False, np.float64),
+    ("rmse_column", False, np.float64),
+    ("n", False, np.int64),
+    ("status", False, np.int64),
+    ("column_status", False, np.int64),
+    ("depth_min", False, np.float64),
+    ("depth_max", False, np.float64),
+    ("message", False, object),
+)
 
 
 def fit_thermocline(
@@ -420,14 +458,14 @@ def fit_thermocline(
             func,
             *ins,
             input_core_dims=[[DEPTH_DIM]] * len(ins),
-            output_core_dims=[["parameter"], ["parameter"], [], [], [], []],
+            output_core_dims=[["parameter"] if par else [] for _, par, _ in _FIELDS],
             dask="parallelized",
-            output_dtypes=[np.float64, np.float64, np.float64, np.int64, np.int64, np.float64],
+            output_dtypes=[dt for _, _, dt in _FIELDS],
             dask_gufunc_kwargs={"output_sizes": {"parameter": p}},
         )
-        packed = xr.Dataset(dict(zip(("v", "se", "rmse", "n", "status", "dt"), outs, strict=True)))
+        packed = xr.Dataset(dict(zip([k for k, _, _ in _FIELDS], outs, strict=True)))
         packed = packed.compute()
-        vals = [np.asarray(packed[k].values) for k in ("v", "se", "rmse", "n", "status", "dt")]
+        vals = {k: np.asarray(packed[k].values) for k, _, _ in _FIELDS}
         if CAST_DIM in packed.dims and CAST_DIM in ds.coords:
             cast_coord = ds[CAST_DIM].values
         elif CAST_DIM in packed.dims:
@@ -444,30 +482,23 @@ def fit_thermocline(
                 f"{z.shape} and temperature {t.shape}"
             )
         wt = None if weights is None else as_float_array(weights, "weights")
-        vals = list(_kernel(z, t, wt, model=model, **kw))
+        vals = dict(
+            zip([k for k, _, _ in _FIELDS], _kernel(z, t, wt, model=model, **kw), strict=True)
+        )
         if t.ndim > 1:
             cast_coord = np.arange(t.shape[0])
-    values, stderr, rmse, n, status, dtv = vals
     names = param_names(mdl)
-    need = min_levels(mdl, min_points)
-    msg = _messages(
-        status,
-        n,
-        dtv,
-        rmse,
-        need=need,
-        min_delta_t=min_delta_t,
-        max_iter=max_iter,
-        max_rmse=kw.get("max_rmse", MAX_RMSE),
-    )
-    scalar = np.ndim(rmse) == 0
+    status, msg = vals["status"], vals["message"]
+    scalar = np.ndim(status) == 0
 
     def conv(a):
         return a.item() if scalar else a
 
-    params = {k: conv(values[..., i]) for i, k in enumerate(names)}
-    errs = {k: conv(stderr[..., i]) for i, k in enumerate(names)}
+    params = {k: conv(vals["values"][..., i]) for i, k in enumerate(names)}
+    errs = {k: conv(vals["stderr"][..., i]) for i, k in enumerate(names)}
+    drawn = {k: conv(vals["model_values"][..., i]) for i, k in enumerate(names)}
     success = succeeded(status)
+    column = vals["column_status"] == 0
     attrs = {
         "min_delta_t": min_delta_t,
         "max_iter": max_iter,
@@ -479,12 +510,17 @@ def fit_thermocline(
         model=mdl.name,
         params=params,
         stderr=errs,
-        rmse=conv(rmse),
-        n=int(n) if scalar else n,
+        rmse=conv(vals["rmse"]),
+        n=int(vals["n"]) if scalar else vals["n"],
         success=bool(success) if scalar else success,
         message=str(msg[()]) if scalar else msg,
         cast=cast_coord,
         attrs=attrs,
+        rmse_peak=conv(vals["rmse_peak"]),
+        rmse_column=conv(vals["rmse_column"]),
+        column=bool(column) if scalar else column,
+        model_params=drawn,
+        depth_range=(conv(vals["depth_min"]), conv(vals["depth_max"])),
     )
     if errors == "raise" and not np.all(success):
         first = int(np.flatnonzero(np.ravel(~success))[0])

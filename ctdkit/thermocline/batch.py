@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
@@ -16,22 +17,28 @@ from ctdkit.thermocline.rows import sort_rows
 from ctdkit.thermocline.solver import LOSSES, Loss, has_peak, hold_peak, nonlinear_fit, width_pairs
 
 __all__ = [
+    "COLUMN_NOTES",
     "MAX_RMSE",
+    "PEAK_STAGE",
     "STATUS_MESSAGES",
     "SUCCESS_CODES",
     "BatchFit",
     "fit_arrays",
     "min_levels",
+    "n_params",
+    "status_messages",
     "succeeded",
 ]
 
 #: Status codes of a fit and their messages (``{…}`` filled by the xarray layer).
 STATUS_MESSAGES = {
     0: "converged",
-    1: "too few points: {n} valid levels in the fit window, need at least {need}",
+    1: "too few points: {n} valid levels in the fit window, need at least {need} (a fit of no "
+    "more levels than its {p} parameters is exactly determined: a zero residual, not a fit)",
     2: "no thermocline: temperature drop across the strongest gradient is {delta_t:.3g} °C, "
     "below min_delta_t={min_delta_t} °C",
-    3: "did not converge in {max_iter} iterations",
+    3: "did not converge: no downhill step left at damping >= 1e12 (a stall, not a verified "
+    "minimum) or {max_iter} iterations used",
     4: "no maximum gradient inside the thermocline: the fitted peak lies outside "
     "[z_top, z_bottom], the six-parameter gradient does not peak there (max_gradient "
     "not above both gradient_above and gradient_below) or the quadratic gradient has "
@@ -42,8 +49,53 @@ STATUS_MESSAGES = {
     "the model does not fit this cast to its noise, so the free peak was not trusted",
 }
 _OK, _FEW, _FLAT, _NOCONV, _NOPEAK, _POOR, _HELD = 0, 1, 2, 3, 4, 5, 6
+#: ``BatchFit.column_status`` of a cast whose column stage did not run (its peak fit
+#: failed, ``column=False`` or the three-parameter model, which describes the thermocline only).
+_SKIPPED = -1
 #: Status codes that count as a successful fit.
 SUCCESS_CODES = (_OK, _HELD)
+
+
+#: Note appended to the message of a cast whose column stage ran (``{…}`` filled in).
+COLUMN_NOTES = {
+    _OK: "",
+    _NOCONV: "did not converge",
+    _NOPEAK: "no peak inside its thermocline",
+    _POOR: "poor fit: its RMSE exceeds max_rmse={max_rmse} °C",
+}
+
+
+def status_messages(fit: BatchFit) -> np.ndarray:
+    """Each cast's message: :data:`STATUS_MESSAGES` filled in, and a column stage's failure.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.arange(0.0, 40.0, 0.5)
+    >>> status_messages(fit_arrays(z, np.full(z.size, 10.0))).tolist()[0][:15]
+    'no thermocline:'
+    """
+    mdl = get_model(fit.model)
+    o = fit.options
+    need = min_levels(mdl, o.get("min_points"))
+    out = np.empty(fit.status.shape, dtype=object)
+    for i in range(fit.status.size):
+        st, cs = int(fit.status[i]), int(fit.column_status[i])
+        msg = STATUS_MESSAGES[st].format(
+            n=int(fit.n[i]),
+            need=need,
+            p=n_params(mdl),
+            delta_t=float(fit.delta_t[i]),
+            min_delta_t=o.get("min_delta_t"),
+            max_iter=o.get("max_iter"),
+            rmse=float(fit.rmse[i]),
+            max_rmse=o.get("max_rmse"),
+        )
+        if cs > 0:
+            note = COLUMN_NOTES[cs].format(max_rmse=o.get("max_rmse"))
+            msg += f"; the column fit failed ({note}): every parameter is from the peak window fit"
+        out[i] = msg
+    return out
 
 
 def succeeded(status: ArrayLike) -> np.ndarray:
@@ -69,7 +121,8 @@ class BatchFit:
     values, stderr : numpy.ndarray
         Shape ``(n_casts, len(names))``; NaN where a fit failed.
     rmse : numpy.ndarray
-        Root-mean-square residual over the fit window [°C].
+        Root-mean-square residual over the levels fitted [°C]: the column fit's
+        where it succeeded, else the peak fit's window.
     n : numpy.ndarray
         Number of levels used.
     status : numpy.ndarray
@@ -77,7 +130,20 @@ class BatchFit:
     delta_t : numpy.ndarray
         Temperature drop across the strongest gradient of the data [°C].
     n_iter : numpy.ndarray
-        Iterations used.
+        Iterations used (both stages).
+    rmse_peak : numpy.ndarray
+        RMS residual of the peak (window) stage over its window [°C].
+    model_values : numpy.ndarray
+        Parameters (``names``) of the model that is drawn: the column fit's own
+        (its ``z_max_gradient`` within :data:`COLUMN_HOLD` of the reported one), or
+        the peak fit's where the column stage did not succeed.
+    column_status : numpy.ndarray
+        Status code of the column stage (-1: not run).
+    rmse_column : numpy.ndarray
+        RMS difference between the drawn model and the 1 m-binned cast from the
+        shallowest level to ``z_bottom + (z_bottom - z_top)`` [°C].
+    depth_min, depth_max : numpy.ndarray
+        Depth range of the levels the column fit used [m] (NaN without one).
     """
 
     model: str
@@ -89,6 +155,12 @@ class BatchFit:
     status: np.ndarray
     delta_t: FloatArray
     n_iter: np.ndarray
+    rmse_peak: FloatArray
+    model_values: FloatArray
+    column_status: np.ndarray
+    rmse_column: FloatArray
+    depth_min: FloatArray
+    depth_max: FloatArray
     options: dict = field(default_factory=dict)
 
     @property
@@ -97,9 +169,20 @@ class BatchFit:
         return succeeded(self.status)
 
 
+def n_params(model: ThermoclineModel) -> int:
+    """Number of fitted parameters (4 for the cubic of the three-parameter model)."""
+    return 4 if model.linear else len(model.params)
+
+
 def min_levels(model: ThermoclineModel, min_points: int | None) -> int:
-    """Fewest valid levels a fit window must hold: two per parameter unless given."""
-    return 2 * (4 if model.linear else len(model.params)) if min_points is None else int(min_points)
+    """Fewest valid levels a fit must hold: more than its parameters, whatever ``min_points`` says.
+
+    A fit of as many levels as parameters is exactly determined (zero residual,
+    no standard error): it is refused.  Default ``p + 1``; a fit window with
+    fewer than ``2 p`` levels is widened to the whole cast (see :func:`fit_arrays`).
+    """
+    p = n_params(model)
+    return p + 1 if min_points is None else max(int(min_points), p + 1)
 
 
 def _window(zs, g: Guess, depth_range, window, need=0, steps=True) -> tuple[FloatArray, ...]:
@@ -150,6 +233,7 @@ def fit_arrays(
     restart: float | None = 2.0,
     anchor: float | None = 0.1,
     max_rmse: float | None = MAX_RMSE,
+    column: bool = True,
     chunk_size: int | None = None,
     workers: int | None = None,
 ) -> BatchFit:
@@ -320,6 +404,8 @@ def fit_arrays(
         starts=width_pairs(starts),
         restart=restart,
         anchor=None if anchor is None else check_positive(anchor, "anchor"),
+        max_rmse=None if max_rmse is None else check_positive(max_rmse, "max_rmse"),
+        column=bool(column),
     )
     if chunk_size is None:
         split = 2 if workers is None else max(int(workers), 1)
@@ -335,28 +421,18 @@ def fit_arrays(
         parts = [_fit_block(z[s], t[s], s, **opts) for s in blocks]
     if not parts:
         parts = [_fit_block(z, t, slice(0, 0), **opts)]
-    cat = [np.concatenate([p[k] for p in parts]) for k in range(7)]
-    if max_rmse is not None and loss == "linear":
-        with np.errstate(invalid="ignore"):
-            poor = succeeded(cat[4]) & (cat[2] > check_positive(max_rmse, "max_rmse"))
-        cat[4] = np.where(poor, _POOR, cat[4])
-        cat[0][poor] = np.nan
-        cat[1][poor] = np.nan
+    cat = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
     return BatchFit(
         model=mdl.name,
         names=names,
-        values=cat[0],
-        stderr=cat[1],
-        rmse=cat[2],
-        n=cat[3],
-        status=cat[4],
-        delta_t=cat[5],
-        n_iter=cat[6],
+        **cat,
         options={
             "min_delta_t": min_delta_t,
             "max_iter": max_iter,
             "window": window,
             "max_rmse": max_rmse,
+            "min_points": min_points,
+            "column": bool(column),
         },
     )
 
@@ -382,6 +458,8 @@ def _fit_block(
     starts,
     restart,
     anchor,
+    max_rmse,
+    column,
 ):
     w = w[sl]
     n = t.shape[0]
@@ -392,24 +470,18 @@ def _fit_block(
     nvalid = valid.sum(-1)
     g = guess_sorted(zs, ts, nvalid)
     need = min_levels(mdl, min_points)
+    # a window should hold two levels per parameter; a coarser cast is fitted whole
+    wide = 2 * n_params(mdl) if min_points is None else max(int(min_points), need)
     # with a robust loss the cast is spiky: fine structure is not told from spikes
-    zlo, zhi = _window(zs, g, depth_range, window, need, steps=loss == "linear")
+    zlo, zhi = _window(zs, g, depth_range, window, wide, steps=loss == "linear")
+    full_lo, full_hi = _window(zs, g, depth_range, None)
     with np.errstate(invalid="ignore"):
         inwin = valid & (zs >= zlo[:, None]) & (zs <= zhi[:, None]) & (ws > 0)
-    # gather each cast's fit window into the first columns: the batch is only as wide
-    # as the widest window, not as the longest cast
-    m = inwin.shape[-1]
-    has = inwin.any(-1)
-    first = np.where(has, np.argmax(inwin, axis=-1), 0)
-    last = np.where(has, m - 1 - np.argmax(inwin[:, ::-1], axis=-1), 0)
-    width = max(int((last - first).max(initial=0)) + 1, 1)
-    cols = np.minimum(first[:, None] + np.arange(width)[None, :], m - 1)
-    inside = np.arange(width)[None, :] <= (last - first)[:, None]
-    zs, ts, ws = (np.take_along_axis(a, cols, axis=-1) for a in (zs, ts, ws))
-    inwin = np.take_along_axis(inwin, cols, axis=-1) & inside
-    wfit = np.where(inwin, ws, 0.0)
-    zfit = np.where(inwin, zs, 0.0)
-    tfit = np.where(inwin, ts, 0.0)
+        sparse = inwin.sum(-1) < wide
+        zlo, zhi = np.where(sparse, full_lo, zlo), np.where(sparse, full_hi, zhi)
+        inwin = valid & (zs >= zlo[:, None]) & (zs <= zhi[:, None]) & (ws > 0)
+    zs_all, ts_all, ws_all = zs, ts, np.where(valid, ws, 0.0)
+    zfit, tfit, wfit, inwin = _gather(zs, ts, ws, inwin)
     nn = inwin.sum(-1)
     status = np.zeros(n, dtype=np.int64)
     with np.errstate(invalid="ignore"):
@@ -426,7 +498,7 @@ def _fit_block(
         held = np.zeros(go.size, dtype=bool)
         gg = g.take(go)
         if mdl.linear:
-            val, se, rm, _ = cubic_fit(
+            val, se, rm, nc = cubic_fit(
                 zfit[go],
                 np.where(inwin[go], tfit[go], np.nan),
                 wfit[go],
@@ -436,7 +508,8 @@ def _fit_block(
                 None if z_top is None else np.broadcast_to(z_top, (n,))[sl][go],
                 None if z_bottom is None else np.broadcast_to(z_bottom, (n,))[sl][go],
             )
-            conv = np.ones(go.size, dtype=bool)
+            conv = np.isfinite(val[:, 0])
+            nn[go] = nc
             it = np.ones(go.size, dtype=np.int64)
         else:
             lm = dict(loss=loss, f_scale=f_scale, max_iter=max_iter, ftol=ftol, xtol=xtol)
@@ -449,7 +522,7 @@ def _fit_block(
             sw = np.maximum(wfit[go].sum(-1), 1e-300)
             rm = np.sqrt(rss / sw)
         values[go], stderr[go], rmse[go], iters[go] = val, se, rm, it
-        st = np.where(conv, _OK, _NOCONV)
+        st = np.where(conv, _OK, _FEW if mdl.linear else _NOCONV)
         i_t, i_b = names.index("z_top"), names.index("z_bottom")
         i_m = names.index("z_max_gradient")
         st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
@@ -470,8 +543,147 @@ def _fit_block(
                 i_g = names.index("max_gradient")
                 values[good, i_m], values[good, i_g] = zmc, gmc
                 stderr[good, i_m], stderr[good, i_g] = sez, seg
+        if max_rmse is not None and loss == "linear":
+            with np.errstate(invalid="ignore"):
+                status[succeeded(status) & (rmse > max_rmse)] = _POOR
         failed = ~succeeded(status)
         values[failed] = np.nan
         stderr[failed] = np.nan
-        rmse[failed] = np.nan
-    return values, stderr, rmse, nn, status, g.delta_t, iters
+        rmse[failed & (status != _POOR)] = np.nan  # a poor fit keeps its RMSE: the reason
+    out = {
+        "values": values,
+        "stderr": stderr,
+        "rmse": rmse,
+        "n": nn,
+        "status": status,
+        "delta_t": g.delta_t,
+        "n_iter": iters,
+        "rmse_peak": rmse.copy(),
+        "model_values": values.copy(),
+        "column_status": np.full(n, _SKIPPED),
+        "rmse_column": np.full(n, np.nan),
+        "depth_min": np.full(n, np.nan),
+        "depth_max": np.full(n, np.nan),
+    }
+    ok = np.flatnonzero(succeeded(status))
+    if column and not mdl.linear and ok.size:
+        lm = dict(loss=loss, f_scale=f_scale, max_iter=max_iter, ftol=ftol, xtol=xtol)
+        _column_stage(
+            out,
+            ok,
+            mdl,
+            zs_all[ok],
+            ts_all[ok],
+            ws_all[ok],
+            g.take(ok),
+            full_lo[ok],
+            full_hi[ok],
+            lm=lm,
+            starts=starts,
+            restart=restart,
+            max_rmse=max_rmse,
+        )
+    return out
+
+
+#: Depth [m] below the thermocline bottom that the column fit reaches: the larger of
+#: this many thermocline thicknesses and :data:`COLUMN_PAD`.
+COLUMN_SPAN = 3.0
+#: Least depth [m] the column fit reaches below the thermocline bottom.
+COLUMN_PAD = 10.0
+#: Half-width [m] of the interval in which the column fit holds its peak (around the
+#: peak fit's ``z_max_gradient``): the drawn model peaks where the reported peak is.
+COLUMN_HOLD = 0.05
+#: Parameters the two-stage fit takes from the peak (window) stage; all others come
+#: from the column stage.
+PEAK_STAGE = ("z_max_gradient", "max_gradient")
+
+
+def _gather(zs, ts, ws, inwin):
+    """Each cast's levels in ``inwin`` packed into the first columns (weights 0 elsewhere).
+
+    The batch is then only as wide as the widest window, not as the longest cast.
+    """
+    m = inwin.shape[-1]
+    has = inwin.any(-1)
+    first = np.where(has, np.argmax(inwin, axis=-1), 0)
+    last = np.where(has, m - 1 - np.argmax(inwin[:, ::-1], axis=-1), 0)
+    width = max(int((last - first).max(initial=0)) + 1, 1)
+    cols = np.minimum(first[:, None] + np.arange(width)[None, :], m - 1)
+    inside = np.arange(width)[None, :] <= (last - first)[:, None]
+    zs, ts, ws = (np.take_along_axis(a, cols, axis=-1) for a in (zs, ts, ws))
+    inwin = np.take_along_axis(inwin, cols, axis=-1) & inside
+    return np.where(inwin, zs, 0.0), np.where(inwin, ts, 0.0), np.where(inwin, ws, 0.0), inwin
+
+
+def _binned_rmse(mdl, pub, zs, ts, lo, hi):
+    """RMS difference [°C] between the model and the 1 m-binned cast over [lo, hi] per cast."""
+    from ctdkit.binning import bin_edges, bin_index, bin_mean
+
+    if not np.isfinite(zs).any():
+        return np.full(zs.shape[0], np.nan)
+    edges = bin_edges(zs, 1.0)
+    idx = bin_index(zs, edges)
+    tb, cnt = bin_mean(idx, ts, edges.size - 1)
+    zb, _ = bin_mean(idx, zs, edges.size - 1)
+    # the model at each bin's mean sample depth (not its centre: a bin's mean
+    # temperature belongs to the mean depth of its samples)
+    model = mdl.temperature(np.where(cnt > 0, zb, 0.0), **mdl._kw(pub))
+    with np.errstate(invalid="ignore"):
+        use = (cnt > 0) & (zb >= lo[:, None] - 0.5) & (zb <= hi[:, None] + 0.5)
+        d2 = np.where(use, (model - tb) ** 2, 0.0)
+        return np.sqrt(d2.sum(-1) / np.maximum(use.sum(-1), 1)) + np.where(use.any(-1), 0, np.nan)
+
+
+def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restart, max_rmse):
+    """Fit the model to the whole column of the casts ``rows`` whose peak fit succeeded.
+
+    The column runs from the shallowest level to :data:`COLUMN_SPAN` thermocline
+    thicknesses (at least :data:`COLUMN_PAD` m) below the peak fit's bottom; the peak
+    is held within :data:`COLUMN_HOLD` of the peak fit's.  Where the column fit
+    succeeds its parameters replace those of the peak fit except :data:`PEAK_STAGE`.
+    """
+    names = param_names(mdl)
+    i_t, i_b, i_m = (names.index(k) for k in ("z_top", "z_bottom", "z_max_gradient"))
+    peak = out["values"][rows]
+    zt, zb, zm = peak[:, i_t], peak[:, i_b], peak[:, i_m]
+    thick = np.maximum(zb - zt, np.maximum(2 * g.spacing, 1.0))
+    hi = np.minimum(zhi, zb + np.maximum(COLUMN_SPAN * thick, COLUMN_PAD))
+    with np.errstate(invalid="ignore"):
+        inwin = (ws > 0) & (zs >= zlo[:, None]) & (zs <= hi[:, None])
+    zc, tc, wc, _ = _gather(zs, ts, ws, inwin)
+    held = None
+    if mdl.peak_index is not None:
+        centre = np.where(np.isfinite(zm), zm, g.z_max)
+        g = Guess(**{**g.__dict__, "z_max": centre})
+        held = (centre - COLUMN_HOLD, centre + COLUMN_HOLD)
+    val, se, rss, conv, it = nonlinear_fit(
+        mdl, zc, tc, wc, g, zlo, hi, lm, starts, restart, peak=held
+    )
+    rm = np.sqrt(rss / np.maximum(wc.sum(-1), 1e-300))
+    st = np.where(conv, _OK, _NOCONV)
+    st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
+    if max_rmse is not None and lm["loss"] == "linear":
+        with np.errstate(invalid="ignore"):
+            st = np.where((st == _OK) & (rm > max_rmse), _POOR, st)
+    out["column_status"][rows] = st
+    out["n_iter"][rows] += it
+    good = st == _OK
+    r = rows[good]
+    keep = [i for i, k in enumerate(names) if k not in PEAK_STAGE]
+    out["model_values"][r] = val[good]
+    out["values"][np.ix_(r, keep)] = val[good][:, keep]
+    out["stderr"][np.ix_(r, keep)] = se[good][:, keep]
+    out["rmse"][r] = rm[good]
+    out["n"][r] = (wc[good] > 0).sum(-1)
+    # the range the model describes: the column it was fitted to
+    fitted = np.where(wc > 0, zc, np.nan)
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        dmin, dmax = np.nanmin(fitted, axis=-1), np.nanmax(fitted, axis=-1)
+    out["depth_min"][r], out["depth_max"][r] = dmin[good], dmax[good]
+    # described range: the surface (shallowest level) to z_bottom + (z_bottom - z_top)
+    vt, vb = val[good, i_t], val[good, i_b]
+    out["rmse_column"][r] = _binned_rmse(
+        mdl, val[good][:, : len(mdl.params)], zs[good], ts[good], dmin[good], vb + (vb - vt)
+    )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from ctdkit._typing import ArrayLike, FloatArray
@@ -45,7 +47,9 @@ def cubic_max_gradient(
     rmse : numpy.ndarray
         RMS residual in the window [°C].
     n : numpy.ndarray
-        Levels used.
+        Levels used.  ``coef``, ``cov`` and ``rmse`` are NaN for a cast with no
+        more than four levels in the window (exactly determined) or whose depths do
+        not determine a cubic (e.g. repeated depths).
 
     Examples
     --------
@@ -77,7 +81,14 @@ def cubic_max_gradient(
     ata = np.einsum("nmi,nmj->nij", xw, xp)
     atb = np.einsum("nmi,nm->ni", xw, tv)
     nn = inside.sum(-1)
-    ok = nn >= 4
+    # more levels than the four coefficients (four levels: exactly determined, not a fit),
+    # and depths that determine a cubic (not e.g. repeated depths): a degenerate cast is
+    # NaN, it never stops the batch
+    ok = nn > 4
+    ata = np.where(ok[:, None, None], ata, np.eye(4))
+    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        ok &= np.linalg.cond(ata) < 1e12
     ata = np.where(ok[:, None, None], ata, np.eye(4))
     pcoef = np.linalg.solve(ata, atb[..., None])[..., 0]
     res = np.where(inside, (xp * pcoef[:, None, :]).sum(-1) - tv, 0.0)

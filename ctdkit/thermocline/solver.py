@@ -148,7 +148,8 @@ def _lm(
         conv[flat_idx] = True
         done[flat_idx] = True
         conv[idx[small]] = True
-        conv[stuck] = True  # no downhill step left: a (local) minimum
+        # a stall (no downhill step left at damping >= 1e12) is not a verified minimum: the cast
+        # leaves the batch unconverged
         done[idx[small]] = True
         done[stuck] = True
         act = act[~done[act]]
