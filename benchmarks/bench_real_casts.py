@@ -1,11 +1,18 @@
 """Accuracy of the six-parameter fit on every real cast in ../shared/data (run on demand).
 
-Issue 5 asks, on the real casts that have a thermocline, for ``z_max_gradient``
-within 1 m of the maximum of the 1 m-binned gradient of the down cast, ``z_top <
-z_max_gradient < z_bottom`` and an RMSE below 0.1 °C.  This script fits every
-single cast with the defaults of :func:`ctdkit.fit_thermocline` and prints one
-row per cast (markdown), then the share of the profiles of the multi-profile
-files (glider legs, lake days, Argo's second profiles) that meet each target.
+The peak (issue 5): ``z_max_gradient`` within 1 m of the maximum of the 1 m-binned
+gradient of the down cast, ``z_top < z_max_gradient < z_bottom`` and the RMSE of
+the peak (window) stage below 0.1 °C.  The column (issue 13): ``surface_temperature``
+within 0.5 °C of the mixed-layer temperature, ``z_top``/``z_bottom`` within 3 m / 6 m
+of the first/last depth of the run of 1 m-binned gradients above 10 % of the peak
+around it, and ``rmse_column`` (model vs the 1 m-binned cast from the surface to
+``z_bottom + (z_bottom - z_top)``) at most 0.4 °C.  The reference is computed here
+with plain numpy, not by ctdkit.  This script fits every single cast with the
+defaults of :func:`ctdkit.fit_thermocline` and prints one row per cast
+(markdown), then the share of the profiles of the multi-profile files (glider
+legs, lake days, Argo profiles) that meet each target; then the same for the
+held-back files (:data:`HELD_BACK`, chosen before the column stage was tuned and
+run only to report).
 
     python benchmarks/bench_real_casts.py [--data ../shared/data]
 
@@ -46,6 +53,50 @@ SINGLE = [
     ("xbt/XBT.EDF", "temperature", "wire break at 84 m"),
 ]
 
+#: Held back (zoo/MANIFEST.md): single casts, then multi-profile files fitted profile by profile.
+HELD_BACK = [
+    ("zoo/cnv/hyo2_ITF17019_SBE9_Solander.cnv", "temperature", "Timor Sea, 24 Hz, to 470 m"),
+    ("zoo/cnv/us191_ctdPostProcessing_test_FR26.cnv", "temperature", "SBE 911"),
+    ("zoo/cnv/odp_hakai_8_binAvg_SBE19plus_01907674_2024_04_11_0009.cnv", "temperature", "1 dbar"),
+    ("zoo/cnv/smhi_SBE09_1387_20200414_1152_77_10_0336.cnv", "temperature", "Skagerrak, 0.5 dbar"),
+    ("zoo/cnv/mcappola_LMG1701_004.cnv", "temperature", "Antarctic, 1 dbar"),
+]
+HELD_BACK_MULTI = ["zoo/argo/argopydata_2901780_prof.nc", "zoo/argo/argopydata_5900865_prof.nc"]
+
+
+def reference(z, t, frac=0.1):
+    """1 m-binned reference of a down cast, in plain numpy (independent of ctdkit).
+
+    Bins ``[k, k+1)`` m; G = −ΔT/Δz between consecutive non-empty bins at the
+    midpoint of their centres; the peak; the run of G above ``frac`` of the peak
+    around it (its first and last depth: ``top``, ``bottom``); the mean binned
+    temperature above ``top`` (the mixed layer).  None for fewer than 3 bins.
+    """
+    z, t = np.ravel(np.asarray(z, float)), np.ravel(np.asarray(t, float))
+    ok = np.isfinite(z) & np.isfinite(t) & (z >= 0)
+    z, t = z[ok], t[ok]
+    k = np.floor(z).astype(int)
+    ks = np.unique(k)
+    if ks.size < 3:
+        return None
+    tb = np.array([t[k == j].mean() for j in ks])
+    zb = ks + 0.5
+    g = -np.diff(tb) / np.diff(zb)
+    zm = 0.5 * (zb[1:] + zb[:-1])
+    p = int(np.argmax(g))
+    i = j = p
+    while i > 0 and g[i - 1] > frac * g[p]:
+        i -= 1
+    while j < g.size - 1 and g[j + 1] > frac * g[p]:
+        j += 1
+    above = tb[zb <= zm[i]]
+    return {
+        "peak": zm[p],
+        "top": zm[i],
+        "bottom": zm[j],
+        "t_mixed": float(above.mean()) if above.size else np.nan,
+    }
+
 
 def _read(path: Path):
     with warnings.catch_warnings():
@@ -62,38 +113,51 @@ def _down(ds):
     return apply_flags(ds)
 
 
-def _meets(fit, i, ref):
-    p = {k: float(np.ravel(v)[i]) for k, v in fit.params.items()}
-    rmse = float(np.ravel(fit.rmse)[i])
-    ok = bool(np.ravel(fit.success)[i])
-    peak = ok and abs(p["z_max_gradient"] - ref) <= 1.0
+def _scores(fit, ref):
+    """Peak (within 1 m, order, peak RMSE < 0.1 °C) and column targets of a one-cast fit."""
+    p = {k: float(v) for k, v in fit.params.items()}
+    ok = bool(fit.success)
+    peak = ok and abs(p["z_max_gradient"] - ref["peak"]) <= 1.0
     order = ok and p["z_top"] < p["z_max_gradient"] < p["z_bottom"]
-    good = ok and rmse < 0.1
-    return p, rmse, ok, peak, order, good
-
-
-def single(data: Path) -> None:
-    print(
-        "| cast | variable | 1 m max [m] | z_max [m] | top–bottom [m] | RMSE [°C] | levels |"
-        " all three | message |"
+    good = ok and fit.rmse_peak < 0.1
+    col = (
+        ok
+        and bool(fit.column)
+        and abs(p["surface_temperature"] - ref["t_mixed"]) <= 0.5
+        and abs(p["z_top"] - ref["top"]) <= 3.0
+        and abs(p["z_bottom"] - ref["bottom"]) <= 6.0
+        and fit.rmse_column <= 0.4
     )
-    print("|---|---|---|---|---|---|---|---|---|")
-    for rel, var, _ in SINGLE:
+    return p, ok, peak, order, good, col
+
+
+def _f(v, fmt=".1f"):
+    return format(v, fmt) if np.isfinite(v) else "–"
+
+
+def single(data: Path, casts) -> None:
+    print(
+        "| cast | variable | 1 m max [m] | z_max [m] | peak RMSE [°C] | peak ok |"
+        " T mixed / T0 [°C] | 10 % top / z_top [m] | 10 % bottom / z_bottom [m] |"
+        " column RMSE [°C] | column ok | message |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for rel, var, _ in casts:
         ds = _read(data / rel)
         if "cast" in ds.dims:
             ds = ds.isel(cast=0)
         fit = fit_thermocline(ds, variable=var)
         d = _down(ds)
-        ref = float(thermocline_depth(d["depth"].values, d[var].values, spacing=1.0)[0])
-        p, rmse, ok, peak, order, good = _meets(fit, 0, ref)
-        span = f"{p['z_top']:.1f}–{p['z_bottom']:.1f}" if ok else "–"
-        zm = f"{p['z_max_gradient']:.2f}" if ok else "–"
-        rm = f"{rmse:.3f}" if np.isfinite(rmse) else "–"
-        msg = str(np.ravel(fit.message)[0])
+        ref = reference(np.broadcast_to(d["depth"].values, d[var].shape), d[var].values)
+        p, ok, peak, order, good, col = _scores(fit, ref)
+        msg = str(fit.message)
         msg = msg if len(msg) < 60 else msg[:57] + "..."
         print(
-            f"| {rel} | {var} | {ref:.1f} | {zm} | {span} | {rm} | {int(np.ravel(fit.n)[0])} |"
-            f" {'yes' if peak and order and good else 'no'} | {msg} |"
+            f"| {rel} | {var} | {ref['peak']:.1f} | {_f(p['z_max_gradient'], '.2f')} |"
+            f" {_f(fit.rmse_peak, '.3f')} | {'yes' if peak and order and good else 'no'} |"
+            f" {ref['t_mixed']:.2f} / {_f(p['surface_temperature'], '.2f')} |"
+            f" {ref['top']:.1f} / {_f(p['z_top'])} | {ref['bottom']:.1f} / {_f(p['z_bottom'])} |"
+            f" {_f(fit.rmse_column, '.3f')} | {'yes' if col else 'no'} | {msg} |"
         )
 
 
@@ -106,31 +170,29 @@ def _legs(ds):
     ]
 
 
-def multi(data: Path) -> None:
+def _profiles(ds):
+    return [ds.isel(cast=i) for i in range(ds.sizes["cast"])]
+
+
+def multi(sets) -> None:
     print()
     print(
-        "| profiles | n | fitted | z_max within 1 m | top < z_max < bottom | RMSE < 0.1 °C |"
-        " all three |"
+        "| profiles | n | fitted | z_max within 1 m | top < z_max < bottom | peak RMSE < 0.1 °C |"
+        " peak: all three | column fitted | column: all four |"
     )
-    print("|---|---|---|---|---|---|---|")
-    sets = []
-    lake = _read(data / "lake/Sparkling.daily.wtr")
-    sets.append(
-        ("lake/Sparkling.daily.wtr (days)", [lake.isel(cast=i) for i in range(lake.sizes["cast"])])
-    )
-    for rel in ("glider/dfo-eva035-20190718.nc", "glider/p5420304.nc", "glider/voto_nrt.nc"):
-        sets.append((f"{rel} (legs)", _legs(_read(data / rel))))
-    for rel in ("argo/D4902337_219.nc", "argo/D4903224_012.nc"):
-        a = _read(data / rel)
-        sets.append((f"{rel} (profiles)", [a.isel(cast=i) for i in range(a.sizes["cast"])]))
+    print("|---|---|---|---|---|---|---|---|---|")
     for name, casts in sets:
-        counts = np.zeros(5, dtype=int)
+        counts = np.zeros(7, dtype=int)
         for c in casts:
             fit = fit_thermocline(c)
             d = _down(c)
-            ref = float(thermocline_depth(d["depth"].values, d["temperature"].values)[0])
-            _, _, ok, peak, order, good = _meets(fit, 0, ref)
-            counts += [ok, peak, order, good, peak and order and good]
+            ref = reference(
+                np.broadcast_to(d["depth"].values, d["temperature"].shape), d["temperature"].values
+            )
+            if ref is None:
+                continue
+            _, ok, peak, order, good, col = _scores(fit, ref)
+            counts += [ok, peak, order, good, peak and order and good, ok and fit.column, col]
         print(f"| {name} | {len(casts)} | " + " | ".join(str(c) for c in counts) + " |")
 
 
@@ -139,9 +201,21 @@ def main() -> None:
     here = Path(__file__).resolve().parents[1]
     parser.add_argument("--data", type=Path, default=here.parent / "shared" / "data")
     args = parser.parse_args()
+    data = args.data
     t0 = time.perf_counter()
-    single(args.data)
-    multi(args.data)
+    print("Tuning set\n")
+    single(data, SINGLE)
+    sets = []
+    lake = _read(data / "lake/Sparkling.daily.wtr")
+    sets.append(("lake/Sparkling.daily.wtr (days)", _profiles(lake)))
+    for rel in ("glider/dfo-eva035-20190718.nc", "glider/p5420304.nc", "glider/voto_nrt.nc"):
+        sets.append((f"{rel} (legs)", _legs(_read(data / rel))))
+    for rel in ("argo/D4902337_219.nc", "argo/D4903224_012.nc"):
+        sets.append((f"{rel} (profiles)", _profiles(_read(data / rel))))
+    multi(sets)
+    print("\nHeld-back set\n")
+    single(data, HELD_BACK)
+    multi([(f"{rel} (profiles)", _profiles(_read(data / rel))) for rel in HELD_BACK_MULTI])
     print(f"\n({time.perf_counter() - t0:.1f} s)")
 
 

@@ -627,8 +627,12 @@ def test_real_casts_with_a_thermocline(shared_data, rel, variable):
     assert abs(p["z_max_gradient"] - _reference(ds, variable)) <= 1.0
     assert p["z_top"] < p["z_max_gradient"] < p["z_bottom"]
     assert fit.rmse_peak < 0.1
-    # the gradient peaks at z_max: max_gradient above both layer gradients
-    assert p["max_gradient"] > max(p["gradient_above"], p["gradient_below"])
+    # the gradient peaks at z_max: max_gradient above both layer gradients (a column fit);
+    # without one the layer parameters are not reported and the message says why
+    if fit.column:
+        assert p["max_gradient"] > max(p["gradient_above"], p["gradient_below"])
+    else:
+        assert np.isnan(p["surface_temperature"]) and "the column fit failed" in fit.message
 
 
 def test_real_cast_staircase_window(shared_data):
@@ -756,9 +760,10 @@ def test_cli_plot_out_and_failure(run_cli, shared_data, tmp_path):
     with xr.open_dataset(nc) as back:
         assert float(back["z_max_gradient"]) == pytest.approx(15.0)
     proc = run_cli("fit", shared_data / "ctd/sta0860.cnv", "--json")
-    assert proc.returncode == 0
+    assert proc.returncode == 1  # no cast could be fitted
     assert json.loads(proc.stdout)["success"] is False
     assert "no thermocline" in proc.stderr
+    assert proc.stderr.splitlines()[-1] == "ctdkit fit: fitted 0 of 1 cast: 1 no thermocline"
     proc = run_cli("fit", "--profile", "tanh", "--model", "nine")
     assert proc.returncode == 2 and "invalid choice" in proc.stderr
 
@@ -770,7 +775,7 @@ def test_plot_function_returns_axes():
 
     ds = datasets.load("asymmetric")
     fit = fit_thermocline(ds)
-    _, axes = plt.subplots(1, 2)
+    _, axes = plt.subplots(1, 3)
     out = plot_thermocline_fit(ds.depth, ds.temperature, fit, axes=axes)
     assert out[0] is axes[0] and out[0].get_ylim()[0] > out[0].get_ylim()[1]
     batch = fit_thermocline(ds.depth.values, np.stack([ds.temperature.values] * 2))

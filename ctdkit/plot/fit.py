@@ -27,10 +27,13 @@ def plot_thermocline_fit(
 ) -> np.ndarray:
     """Draw a cast with its fitted thermocline model (like thesis fig. 2.3 / 4.1).
 
-    Left: the measured temperature and the fitted T(z); right: the binned
-    gradient G = −dT/dz of the data and the model's gradient.  The mixed
-    layer, thermocline (``z_top`` … ``z_bottom``) and deep layer are shaded
-    and the depth of the maximum gradient is marked.
+    Left: the measured temperature and the fitted T(z); middle: the gradient
+    G = −dT/dz of the data and the model's gradient; right: the residuals
+    (data − model) of the levels the model describes.  The model is drawn over
+    the depths it was fitted to (``fit.depth_range``: the column, or the window
+    of the peak fit), not beyond.  The mixed layer, thermocline (``z_top`` …
+    ``z_bottom``) and deep layer are shaded and the depth of the maximum
+    gradient is marked.
 
     Parameters
     ----------
@@ -38,7 +41,7 @@ def plot_thermocline_fit(
         The cast [m], [°C] (1-D).
     fit : ThermoclineFit
         A single-cast result of :func:`ctdkit.fit_thermocline`.
-    axes : sequence of two matplotlib Axes, optional
+    axes : sequence of three matplotlib Axes, optional
         Where to draw; a new figure when None.
     title : str, optional
         Figure title.
@@ -46,7 +49,7 @@ def plot_thermocline_fit(
     Returns
     -------
     numpy.ndarray of matplotlib.axes.Axes
-        The two panels.
+        The three panels.
 
     Examples
     --------
@@ -54,7 +57,7 @@ def plot_thermocline_fit(
     >>> ds = datasets.load("tanh")
     >>> ax = plot_thermocline_fit(ds.depth, ds.temperature, fit_thermocline(ds, model="tanh"))
     >>> ax.shape
-    (2,)
+    (3,)
     """
     import matplotlib.pyplot as plt
 
@@ -67,19 +70,25 @@ def plot_thermocline_fit(
     order = np.argsort(z)
     z, t = z[order], t[order]
     if axes is None:
-        _, axes = plt.subplots(1, 2, sharey=True, figsize=(8, 6), layout="constrained")
+        _, axes = plt.subplots(
+            1, 3, sharey=True, figsize=(10, 6), layout="constrained", width_ratios=(3, 3, 2)
+        )
     axes = np.asarray(axes).ravel()
-    ax_t, ax_g = axes[0], axes[1]
+    ax_t, ax_g, ax_r = axes[0], axes[1], axes[2]
     top, bottom = fit.params.get("z_top", np.nan), fit.params.get("z_bottom", np.nan)
     zlo, zhi = (z.min(), z.max()) if z.size else (0.0, 1.0)
-    if np.isfinite(top) and np.isfinite(bottom):
-        # zoom on the thermocline: the model describes the water around it
-        zhi = min(zhi, bottom + 2 * max(bottom - top, 10.0))
-        zlo = max(zlo, top - 2 * max(bottom - top, 10.0))
+    # the model is drawn over the depths it describes (the column it was fitted to)
+    dlo, dhi = (float(d) for d in fit.depth_range)
+    if fit.success and np.isfinite(dlo) and np.isfinite(dhi):
+        mlo, mhi = max(dlo, zlo), min(dhi, zhi)
+        pad = 0.1 * (mhi - mlo)
+        zlo, zhi = max(zlo, mlo - pad), min(zhi, mhi + pad)
+    else:
+        mlo, mhi = zlo, zhi
     keep = (z >= zlo) & (z <= zhi)
     z, t = z[keep], t[keep]
-    zz = np.linspace(zlo, zhi, 500)
-    bounds = (zz[0], top, bottom, zz[-1])
+    zz = np.linspace(mlo, mhi, 500)
+    bounds = (zlo, top, bottom, zhi)
     for ax in axes:
         if np.isfinite(top) and np.isfinite(bottom):
             for (label, color), lo, hi in zip(_LAYERS, bounds[:-1], bounds[1:], strict=True):
@@ -96,13 +105,22 @@ def plot_thermocline_fit(
     if fit.success:
         ax_t.plot(fit.predict(zz), zz, color="C0", lw=2, label=f"{fit.model} fit")
         ax_g.plot(fit.gradient(zz), zz, color="C0", lw=2, label=f"{fit.model} fit")
+        inside = (z >= mlo) & (z <= mhi)
+        ax_r.plot(t[inside] - fit.predict(z[inside]), z[inside], ".", ms=3, color="0.3")
+    ax_r.axvline(0.0, color="C0", lw=1)
     ax_t.set_xlabel("Temperature [°C]")
     ax_t.set_ylabel("Depth [m]")
     ax_g.set_xlabel("Gradient −dT/dz [°C/m]")
-    ax_t.set_ylim(zz[-1], zz[0])
+    ax_r.set_xlabel("Data − model [°C]")
+    ax_t.set_ylim(zhi, zlo)
     ax_g.legend(loc="lower right", fontsize="small")
-    msg = f"RMSE {fit.rmse:.3f} °C" if fit.success else f"failed: {fit.message}"
-    ax_t.set_title(msg, fontsize="small")
+    if fit.success:
+        msg = f"RMSE {fit.rmse:.3f} °C over {fit.n} levels"
+        if np.isfinite(fit.rmse_column):
+            msg += f"; {fit.rmse_column:.3f} °C vs the 1 m bins"
+    else:
+        msg = f"failed: {fit.message}"
+    ax_t.set_title(msg if len(msg) < 70 else msg[:67] + "...", fontsize="small", loc="left")
     if title:
         ax_t.figure.suptitle(title)
     return axes

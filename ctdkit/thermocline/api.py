@@ -153,8 +153,10 @@ class ThermoclineFit:
         Parameters of the model that :meth:`predict` and :meth:`gradient` evaluate
         (the column fit's own; default ``params``).
     depth_range : (float, float) or (numpy.ndarray, numpy.ndarray)
-        Depths [m] of the shallowest and deepest level of the column fit: the range
-        the model describes (NaN without a column fit).
+        Depths [m] of the shallowest and deepest level the drawn model was fitted
+        to (the column, else the peak window): the range it describes.
+    status : int or numpy.ndarray
+        Status code (:data:`~ctdkit.thermocline.STATUS_MESSAGES`).
     """
 
     model: str
@@ -171,6 +173,53 @@ class ThermoclineFit:
     column: Any = False
     model_params: Mapping[str, Any] | None = None
     depth_range: tuple[Any, Any] = (np.nan, np.nan)
+    status: Any = None
+
+    @classmethod
+    def concat(cls, fits: list[ThermoclineFit]) -> ThermoclineFit:
+        """One batch result from the results of consecutive batches (same model and options).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> z = np.arange(0.0, 60.0, 0.5)
+        >>> t = np.stack([20 - 4 * np.tanh((z - c) / 3) for c in (15.0, 25.0, 35.0)])
+        >>> fits = [fit_thermocline(z, t[i:j], model="tanh") for i, j in ((0, 2), (2, 3))]
+        >>> both = ThermoclineFit.concat(fits)
+        >>> np.round(both.params["z_max_gradient"], 3).tolist(), both.cast.tolist()
+        ([15.0, 25.0, 35.0], [0, 1, 2])
+        """
+        first = fits[0]
+
+        def cat(get):
+            return np.concatenate([np.atleast_1d(get(f)) for f in fits])
+
+        def cat_dict(get):
+            return {k: cat(lambda f, k=k: get(f)[k]) for k in get(first)}
+
+        casts = [f.cast for f in fits]
+        cast = None
+        if all(c is not None for c in casts):
+            cast = np.concatenate(casts)  # type: ignore[arg-type]
+            if all(np.array_equal(c, np.arange(np.size(c))) for c in casts):
+                cast = np.arange(cast.size)  # positions within each part: renumber
+        return cls(
+            model=first.model,
+            params=cat_dict(lambda f: f.params),
+            stderr=cat_dict(lambda f: f.stderr),
+            rmse=cat(lambda f: f.rmse),
+            n=cat(lambda f: f.n),
+            success=cat(lambda f: f.success),
+            message=cat(lambda f: np.asarray(f.message, dtype=object)),
+            cast=cast,
+            attrs=first.attrs,
+            rmse_peak=cat(lambda f: f.rmse_peak),
+            rmse_column=cat(lambda f: f.rmse_column),
+            column=cat(lambda f: f.column),
+            model_params=cat_dict(lambda f: f.model_params or f.params),
+            depth_range=(cat(lambda f: f.depth_range[0]), cat(lambda f: f.depth_range[1])),
+            status=cat(lambda f: f.status),
+        )
 
     @property
     def is_batch(self) -> bool:
@@ -307,6 +356,12 @@ def _binned(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
         return ds
     if CAST_DIM in ds["temperature"].dims:
         casts = [_prepare_raw(ds.isel({CAST_DIM: i}), bin_size) for i in range(ds.sizes[CAST_DIM])]
+        # each cast has its own levels (and bins): variables of the depth axis and another,
+        # such as depth_bounds, differ between casts and do not belong to the stack
+        casts = [
+            c.drop_vars([k for k, v in c.variables.items() if DEPTH_DIM in v.dims and v.ndim > 1])
+            for c in casts
+        ]
         out = xr.concat(casts, dim=CAST_DIM, join="outer", combine_attrs="drop_conflicts")
         if CAST_DIM in ds.coords:
             out = out.assign_coords({CAST_DIM: ds[CAST_DIM].values})
@@ -521,6 +576,7 @@ def fit_thermocline(
         column=bool(column) if scalar else column,
         model_params=drawn,
         depth_range=(conv(vals["depth_min"]), conv(vals["depth_max"])),
+        status=int(status) if scalar else status,
     )
     if errors == "raise" and not np.all(success):
         first = int(np.flatnonzero(np.ravel(~success))[0])

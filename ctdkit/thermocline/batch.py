@@ -18,6 +18,7 @@ from ctdkit.thermocline.solver import LOSSES, Loss, has_peak, hold_peak, nonline
 
 __all__ = [
     "COLUMN_NOTES",
+    "LAYER_PARAMS",
     "MAX_RMSE",
     "PEAK_STAGE",
     "STATUS_MESSAGES",
@@ -93,7 +94,10 @@ def status_messages(fit: BatchFit) -> np.ndarray:
         )
         if cs > 0:
             note = COLUMN_NOTES[cs].format(max_rmse=o.get("max_rmse"))
-            msg += f"; the column fit failed ({note}): every parameter is from the peak window fit"
+            msg += (
+                f"; the column fit failed ({note}): the layer parameters are not reported, the "
+                "thermocline's are from the window around the strongest gradient"
+            )
         out[i] = msg
     return out
 
@@ -565,6 +569,10 @@ def _fit_block(
         "depth_min": np.full(n, np.nan),
         "depth_max": np.full(n, np.nan),
     }
+    if go.size:
+        dmin, dmax = _fitted_range(zfit, wfit)
+        ok = succeeded(status)
+        out["depth_min"][ok], out["depth_max"][ok] = dmin[ok], dmax[ok]
     ok = np.flatnonzero(succeeded(status))
     if column and not mdl.linear and ok.size:
         lm = dict(loss=loss, f_scale=f_scale, max_iter=max_iter, ftol=ftol, xtol=xtol)
@@ -597,6 +605,15 @@ COLUMN_HOLD = 0.05
 #: Parameters the two-stage fit takes from the peak (window) stage; all others come
 #: from the column stage.
 PEAK_STAGE = ("z_max_gradient", "max_gradient")
+#: Parameters that describe the layers above and below the thermocline: only a column
+#: fit reports them (a window's are extrapolations: NaN where the column fit fails).
+LAYER_PARAMS = (
+    "surface_temperature",
+    "gradient_above",
+    "gradient_below",
+    "gradient_mixed",
+    "gradient_deep",
+)
 
 
 def _gather(zs, ts, ws, inwin):
@@ -614,6 +631,14 @@ def _gather(zs, ts, ws, inwin):
     zs, ts, ws = (np.take_along_axis(a, cols, axis=-1) for a in (zs, ts, ws))
     inwin = np.take_along_axis(inwin, cols, axis=-1) & inside
     return np.where(inwin, zs, 0.0), np.where(inwin, ts, 0.0), np.where(inwin, ws, 0.0), inwin
+
+
+def _fitted_range(z, w):
+    """Shallowest and deepest depth [m] of the levels with weight > 0 of each cast."""
+    fitted = np.where(w > 0, z, np.nan)
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanmin(fitted, axis=-1), np.nanmax(fitted, axis=-1)
 
 
 def _binned_rmse(mdl, pub, zs, ts, lo, hi):
@@ -671,17 +696,19 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     good = st == _OK
     r = rows[good]
     keep = [i for i, k in enumerate(names) if k not in PEAK_STAGE]
+    layer = [i for i, k in enumerate(names) if k in LAYER_PARAMS]
     out["model_values"][r] = val[good]
     out["values"][np.ix_(r, keep)] = val[good][:, keep]
     out["stderr"][np.ix_(r, keep)] = se[good][:, keep]
     out["rmse"][r] = rm[good]
     out["n"][r] = (wc[good] > 0).sum(-1)
     # the range the model describes: the column it was fitted to
-    fitted = np.where(wc > 0, zc, np.nan)
-    with np.errstate(invalid="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        dmin, dmax = np.nanmin(fitted, axis=-1), np.nanmax(fitted, axis=-1)
+    dmin, dmax = _fitted_range(zc, wc)
     out["depth_min"][r], out["depth_max"][r] = dmin[good], dmax[good]
+    # a failed column: the layer parameters would be the window's extrapolations
+    bad = rows[~good]
+    out["values"][np.ix_(bad, layer)] = np.nan
+    out["stderr"][np.ix_(bad, layer)] = np.nan
     # described range: the surface (shallowest level) to z_bottom + (z_bottom - z_top)
     vt, vb = val[good, i_t], val[good, i_b]
     out["rmse_column"][r] = _binned_rmse(
