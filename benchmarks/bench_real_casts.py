@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 import ctdkit
-from ctdkit import fit_thermocline, thermocline_depth
+from ctdkit import fit_thermocline
 from ctdkit.processing import apply_flags
 
 #: (file, variable, what MANIFEST.md says)

@@ -665,8 +665,10 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
 
     The column runs from the shallowest level to :data:`COLUMN_SPAN` thermocline
     thicknesses (at least :data:`COLUMN_PAD` m) below the peak fit's bottom; the peak
-    is held within :data:`COLUMN_HOLD` of the peak fit's.  Where the column fit
-    succeeds its parameters replace those of the peak fit except :data:`PEAK_STAGE`.
+    is held within :data:`COLUMN_HOLD` of the peak fit's (for a model whose peak
+    parameter is the maximum-gradient depth, ``peak_is_max``; a sigmoid starts there).
+    Where the column fit succeeds its parameters replace those of the peak fit except
+    :data:`PEAK_STAGE`.
     """
     names = param_names(mdl)
     i_t, i_b, i_m = (names.index(k) for k in ("z_top", "z_bottom", "z_max_gradient"))
@@ -681,7 +683,8 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     if mdl.peak_index is not None:
         centre = np.where(np.isfinite(zm), zm, g.z_max)
         g = Guess(**{**g.__dict__, "z_max": centre})
-        held = (centre - COLUMN_HOLD, centre + COLUMN_HOLD)
+        if mdl.peak_is_max:
+            held = (centre - COLUMN_HOLD, centre + COLUMN_HOLD)
     val, se, rss, conv, it = nonlinear_fit(
         mdl, zc, tc, wc, g, zlo, hi, lm, starts, restart, peak=held
     )

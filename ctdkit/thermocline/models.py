@@ -58,6 +58,9 @@ class ThermoclineModel:
     amplitudes: tuple[int, ...] = ()
     #: Index of ``theta`` that is the depth of the gradient peak (None: no such parameter).
     peak_index: int | None = None
+    #: True when ``theta[peak_index]`` is exactly the depth of the maximum gradient (the
+    #: six-parameter model); a sigmoid's centre is not when its layer gradients differ.
+    peak_is_max: bool = False
 
     def temperature(self, z: ArrayLike, **params: ArrayLike) -> FloatArray:
         """Temperature T(z) [°C] of the public parameters (broadcasting)."""
@@ -270,6 +273,7 @@ class SixParameterModel(ThermoclineModel):
 
     amplitudes = (0, 1, 2, 3)
     peak_index = 4
+    peak_is_max = True
 
     # theta = t0, ga, gm, gb, zm, log ha, log hb
     def evaluate(self, z, theta):  # noqa: D102

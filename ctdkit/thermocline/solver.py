@@ -16,6 +16,7 @@ __all__ = [
     "HOLD",
     "LOSSES",
     "MISFIT",
+    "STALL",
     "Loss",
     "has_peak",
     "hold_peak",
@@ -24,6 +25,9 @@ __all__ = [
 ]
 
 Loss = Literal["linear", "soft_l1", "huber", "cauchy"]
+#: Damping at which the Levenberg–Marquardt iteration of a cast has stalled (no downhill
+#: step left): it stops, not converged.
+STALL = 1e12
 
 #: Robust losses: rho(s), rho'(s) of the squared scaled residual s.
 LOSSES: dict[str, Callable[[FloatArray], tuple[FloatArray, FloatArray]]] = {
@@ -143,8 +147,11 @@ def _lm(
         lam[idx] = np.maximum(lam[idx] / 5.0, 1e-12)
         worse = act[~better]
         lam[worse] *= 8.0
-        stuck = worse[lam[worse] > 1e12]
-        flat_idx = act[flat & ~better]
+        stuck = worse[lam[worse] > STALL]
+        # a step predicted to gain nothing is a minimum, unless only a damping of 1e12 or
+        # more made it so small (a stall)
+        flat = flat & ~better & (lam[act] < STALL)
+        flat_idx = act[flat]
         conv[flat_idx] = True
         done[flat_idx] = True
         conv[idx[small]] = True

@@ -1,0 +1,299 @@
+"""Issue 13: the whole-column fit, every sampling, a reference for the fitter, the CLI summary.
+
+The 1 m-binned reference of the real casts is computed here with plain numpy
+(:func:`reference`), not by the code under test.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import warnings
+
+import numpy as np
+import pytest
+
+import ctdkit
+from ctdkit import fit_thermocline
+from ctdkit.analytic import SigmoidProfile
+from ctdkit.thermocline import MODELS, cubic_max_gradient, fit_arrays, initial_guess
+from ctdkit.thermocline.models import SigmoidModel
+
+SIX = MODELS["six-parameter"]
+
+
+def reference(z, t, frac=0.1):
+    """1 m bins [k, k+1); G between consecutive bins; peak; run above frac·peak; mixed-layer T."""
+    z, t = np.ravel(np.asarray(z, float)), np.ravel(np.asarray(t, float))
+    ok = np.isfinite(z) & np.isfinite(t) & (z >= 0)
+    z, t = z[ok], t[ok]
+    k = np.floor(z).astype(int)
+    ks = np.unique(k)
+    tb = np.array([t[k == j].mean() for j in ks])
+    zb = ks + 0.5
+    g = -np.diff(tb) / np.diff(zb)
+    zm = 0.5 * (zb[1:] + zb[:-1])
+    p = int(np.argmax(g))
+    i = j = p
+    while i > 0 and g[i - 1] > frac * g[p]:
+        i -= 1
+    while j < g.size - 1 and g[j + 1] > frac * g[p]:
+        j += 1
+    return {"peak": zm[p], "top": zm[i], "bottom": zm[j], "t_mixed": tb[zb <= zm[i]].mean()}
+
+
+def _read(shared_data, rel):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return ctdkit.read(shared_data / rel)
+
+
+def _down(ds):
+    try:
+        return ctdkit.select_leg(ds, "down")
+    except ValueError:
+        return ds
+
+
+# ---------------------------------------------------------------- 1. the whole column
+def test_column_fit_of_a_thermocline_between_linear_layers():
+    # tanh step between an isothermal mixed layer and a linear deep layer (not the model)
+    z = np.arange(0.0, 80.0, 0.5)
+    t = SigmoidProfile(z0=20.0, h=2.0, t0=20.0, g_mixed=0.0, g_deep=0.02, delta_t=5.0)
+    rng = np.random.default_rng(1)
+    fit = fit_thermocline(z, t.temperature(z) + rng.normal(0, 0.01, z.size))
+    p = fit.params
+    assert fit.success and fit.column and fit.message == "converged"
+    assert p["surface_temperature"] == pytest.approx(20.0, abs=0.05)
+    assert abs(p["gradient_above"]) < 0.01 and p["gradient_below"] == pytest.approx(0.02, abs=0.01)
+    assert p["z_max_gradient"] == pytest.approx(20.0, abs=0.1)
+    # the column reaches z_bottom + (z_bottom - z_top), and the model describes it
+    lo, hi = fit.depth_range
+    assert lo == 0.0 and hi >= p["z_bottom"] + (p["z_bottom"] - p["z_top"])
+    # rmse_column compares 1 m bin means with the model at their mean depth: the curvature
+    # of T inside a bin of the 2 m-thick step adds a few hundredths
+    assert fit.rmse_column < 0.1 and fit.rmse < 0.05
+    # the drawn model peaks where the reported peak is (held within 0.05 m)
+    assert fit.model_params["z_max_gradient"] == pytest.approx(p["z_max_gradient"], abs=0.05)
+    # column=False: the one-stage window fit, whose layers are local
+    win = fit_thermocline(z, t.temperature(z), column=False)
+    assert win.depth_range[0] > 0.0 and not win.column
+
+
+# the casts of the tuning set (docs/user/bench_real_casts.txt) that meet all four targets
+COLUMN_CASTS = [
+    ("ctd/CTD-spiked-unfiltered.cnv.bz2", "temperature"),
+    ("ctd/small.cnv.bz2", "temperature"),
+    ("glider/p5420304.nc", "temperature"),
+]
+
+
+@pytest.mark.parametrize(("rel", "variable"), COLUMN_CASTS)
+def test_real_casts_column_targets(shared_data, rel, variable):
+    ds = _read(shared_data, rel)
+    fit = fit_thermocline(ds, variable=variable)
+    d = _down(ds)
+    ref = reference(d["depth"].values, d[variable].values)
+    p = fit.params
+    assert fit.success and fit.column
+    assert abs(p["surface_temperature"] - ref["t_mixed"]) <= 0.5
+    assert abs(p["z_top"] - ref["top"]) <= 3.0 and abs(p["z_bottom"] - ref["bottom"]) <= 6.0
+    assert fit.rmse_column <= 0.4
+    assert abs(p["z_max_gradient"] - ref["peak"]) <= 1.0
+
+
+def test_real_lake_days_column_targets(shared_data):
+    # Sparkling Lake, 200 days of a 20-level chain: the share of the fitted days that meet
+    # all four column targets (measured 131 of 170; the others are mostly curved
+    # hypolimnia that the linear deep layer cannot follow)
+    lake = _read(shared_data, "lake/Sparkling.daily.wtr")
+    days = range(0, 200, 4)
+    fit = fit_thermocline(lake.isel(cast=list(days)))
+    good = 0
+    for i, day in enumerate(days):
+        if not (fit.success[i] and fit.column[i]):
+            continue
+        ref = reference(lake["depth"].values, lake["temperature"].values[day])
+        p = {k: v[i] for k, v in fit.params.items()}
+        good += bool(
+            abs(p["surface_temperature"] - ref["t_mixed"]) <= 0.5
+            and abs(p["z_top"] - ref["top"]) <= 3.0
+            and abs(p["z_bottom"] - ref["bottom"]) <= 6.0
+            and fit.rmse_column[i] <= 0.4
+        )
+    assert fit.success.sum() >= 40 and good >= 0.7 * fit.column.sum(), (good, fit.column.sum())
+
+
+def test_a_failed_column_reports_no_layer_parameters(shared_data):
+    # dPIRX010: a staircase whose column no six-parameter profile describes (RMSE > 0.5)
+    fit = fit_thermocline(_read(shared_data, "ctd/dPIRX010.cnv"), variable="temperature_2")
+    assert fit.success and not fit.column
+    assert np.isnan(fit.params["surface_temperature"]) and np.isnan(fit.params["gradient_above"])
+    assert fit.params["z_top"] < fit.params["z_max_gradient"] < fit.params["z_bottom"]
+    assert "the column fit failed (poor fit" in fit.message
+
+
+# -------------------------------------------------------------------- 2. every sampling
+def test_a_ten_level_chain_is_fitted_and_seven_levels_are_refused():
+    z = np.array([0.0, 2, 4, 6, 8, 10, 12, 14, 16, 18])
+    t = SigmoidProfile(z0=8.0, h=1.5, t0=22.0, delta_t=10.0).temperature(z)
+    fit = fit_thermocline(z, t)
+    assert fit.success, fit.message
+    assert fit.params["z_max_gradient"] == pytest.approx(8.0, abs=1.0)
+    # 7 levels for 7 parameters: exactly determined, refused whatever min_points says
+    for mp in (None, 3):
+        few = fit_thermocline(z[:7], t[:7], min_points=mp)
+        assert not few.success
+        assert few.message.startswith("too few points: 7 valid levels in the fit window, need")
+        assert "exactly determined" in few.message
+
+
+def test_three_parameter_refuses_exactly_determined_and_degenerate_windows():
+    z = np.arange(0.0, 30.5, 0.5)
+    t = 20 - 5 * np.tanh((z - 15.0) / 3.0)
+    # four levels between top and bottom: a cubic through them is no fit
+    coef, _, rmse, n = cubic_max_gradient(z, t, 14.0, 15.5)
+    assert n[0] == 4 and np.isnan(coef).all() and np.isnan(rmse).all()
+    # repeated depths do not determine a cubic: NaN for that cast, no LinAlgError
+    zz = np.stack([z, np.repeat(z[::4], 4)[: z.size]])
+    tt = np.stack([t, np.interp(zz[1], z, t)])
+    coef, _, _, n = cubic_max_gradient(zz, tt, 10.0, 12.0)
+    assert n.tolist() == [5, 8] and np.isfinite(coef[0]).all() and np.isnan(coef[1]).all()
+    batch = fit_thermocline(zz, tt, model="three-parameter")
+    assert batch.n.shape == (2,)  # the batch went through
+
+
+def test_a_degenerate_cast_never_stops_a_three_parameter_batch():
+    z = np.arange(0.0, 40.0, 1.0)
+    good = 20 - 5 * np.tanh((z - 15.0) / 3.0)
+    degenerate = np.where(np.abs(z - 15.0) <= 6, 20.0, np.nan)  # constant inside its window
+    fit = fit_thermocline(z, np.stack([good, degenerate, good]), model="three-parameter")
+    assert fit.success.tolist() == [True, False, True]
+
+
+def test_a_whole_argo_file_with_per_profile_bins(shared_data):
+    # argopydata_3902131_Sprof: some profiles have levels < 0.25 m apart (binned), the others
+    # keep their levels; the stack used to fail with MergeError on depth_bounds
+    ds = _read(shared_data, "zoo/argo/argopydata_3902131_Sprof.nc").isel(cast=slice(0, 12))
+    fit = fit_thermocline(ds)
+    assert fit.is_batch and fit.rmse.shape == (12,) and fit.success.all()
+    alone = fit_thermocline(ds.isel(cast=5))
+    # the stack holds the other profiles' levels as NaN: the same optimum to the tolerance
+    # of the iteration (measured 1e-4 m)
+    assert fit.params["z_max_gradient"][5] == pytest.approx(
+        alone.params["z_max_gradient"], abs=1e-3
+    )
+
+
+# ------------------------------------------------------------ 4. a reference for the fitter
+@pytest.mark.parametrize("name", ["six-parameter", "tanh"])
+def test_batched_lm_matches_scipy_least_squares(name):
+    # same casts, same start, same bounds: the same optimum as scipy's trust-region
+    # reflective least squares, to the tolerance the two stopping rules leave
+    from scipy.optimize import least_squares
+
+    mdl = MODELS[name]
+    rng = np.random.default_rng(4)
+    z = np.arange(0.0, 60.0, 0.5)
+    casts = np.stack(
+        [
+            SigmoidProfile(z0=c, h=h, t0=20.0, g_mixed=0.005, g_deep=0.03).temperature(z)
+            + rng.normal(0, 0.02, z.size)
+            for c, h in ((18.0, 1.5), (25.0, 3.0), (31.0, 2.0))
+        ]
+    )
+    opts = dict(window=None, column=False, anchor=None, starts=(1.0,), max_rmse=None)
+    fit = fit_arrays(z, casts, name, ftol=1e-12, xtol=1e-12, **opts)
+    g = initial_guess(z, casts)
+    theta0 = mdl.guess(g)
+    zlo, zhi = np.zeros(3), np.full(3, z[-1])
+    lo, hi = mdl.bounds(zlo, zhi, g.spacing)
+    p = len(mdl.params)
+    for i in range(3):
+
+        def res(th, i=i):
+            return mdl.evaluate(z[None, :], th[None, :])[0][0] - casts[i]
+
+        def jac(th, i=i):
+            return mdl.evaluate(z[None, :], th[None, :])[1][0].T
+
+        x0 = np.clip(theta0[i], lo[i] + 1e-9, hi[i] - 1e-9)
+        ref = least_squares(res, x0, jac=jac, bounds=(lo[i], hi[i]), xtol=1e-14, ftol=1e-14)
+        rss = 2 * ref.cost
+        assert fit.rmse[i] ** 2 * z.size == pytest.approx(rss, rel=1e-6)
+        pub = mdl.to_public(ref.x[None, :])[0]
+        np.testing.assert_allclose(fit.values[i, :p], pub, rtol=1e-4, atol=1e-4)
+
+
+@pytest.mark.parametrize("name", ["six-parameter", "tanh", "logistic"])
+def test_noise_free_recovery_to_one_in_a_million(name):
+    mdl = MODELS[name]
+    z = np.arange(0.0, 60.0, 0.25)
+    if name == "six-parameter":
+        pub = np.array([[20.0, 0.01, 0.9, 0.04, 14.0, 19.0, 27.0]])
+    else:
+        pub = np.array([[20.0, 0.01, 0.04, 5.0, 22.0, 2.0]])
+    t = mdl.temperature(z[None, :], **mdl._kw(pub))[0]
+    fit = fit_thermocline(z, t, model=name)
+    assert fit.success and fit.column
+    got = np.array([fit.model_params[k] for k in mdl.params])
+    # the tolerance achieved (about 1e-8 m and °C); 1e-6 leaves room for the platform
+    np.testing.assert_allclose(got, pub[0], rtol=0, atol=1e-6)
+    # rmse_column: 1 m bin means of a curved T against T at their mean depth (~0.005 °C)
+    assert fit.rmse < 1e-8 and fit.rmse_column < 0.01
+
+
+class _UphillTanh(SigmoidModel):
+    """A tanh model with the Jacobian's sign flipped: every step goes uphill."""
+
+    def evaluate(self, z, theta):
+        f, jac = super().evaluate(z, theta)
+        return f, -jac
+
+
+def test_a_stall_at_huge_damping_is_not_converged(monkeypatch):
+    monkeypatch.setitem(MODELS, "tanh", _UphillTanh("tanh"))
+    z = np.arange(0.0, 60.0, 0.5)
+    t = SigmoidProfile(z0=20.0, h=2.0).temperature(z) + 0.01 * np.sin(z)
+    # ftol=0: no step is "predicted to gain nothing", so only the damping stops the cast;
+    # every step is rejected until the damping passes STALL = 1e12 (about 23 iterations)
+    opts = dict(starts=(1.0,), anchor=None, max_iter=300, ftol=0.0, xtol=0.0)
+    fit = fit_arrays(z, t, "tanh", **opts)
+    assert fit.status[0] == 3 and fit.n_iter[0] < 40  # stopped by the stall, not max_iter
+    assert fit_thermocline(z, t, model="tanh", **opts).message.startswith(
+        "did not converge: no downhill step left"
+    )
+
+
+# --------------------------------------------------------------------------- 5. the CLI
+def test_cli_summary_line_and_json_rows_of_a_lake_chain(run_cli, shared_data):
+    proc = run_cli("fit", shared_data / "lake/Sparkling.daily.wtr", "--json")
+    assert proc.returncode == 0, proc.stderr
+    rows = json.loads(proc.stdout)
+    assert len(rows) == 200
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("ctdkit fit: fitted ")  # no warning per cast
+    n_ok = sum(r["success"] for r in rows)
+    assert lines[0].startswith(f"ctdkit fit: fitted {n_ok} of 200 casts: ")
+    row = next(r for r in rows if r["success"] and r["message"] == "converged")
+    assert row["n_levels"] >= 8 and row["rmse_column"] < 1.0 and row["z_max_gradient_stderr"] > 0
+
+
+def test_cli_progress_bar_only_on_a_terminal(monkeypatch):
+    from ctdkit.cli import fit as cli_fit
+
+    z = np.arange(0.0, 40.0, 1.0)
+    t = np.stack([20 - 4 * np.tanh((z - c) / 3) for c in np.linspace(10, 25, 12)])
+    ds = ctdkit.stack_casts([ctdkit.make_profile(depth=z, temperature=x) for x in t])
+    args = type("A", (), {"model": "tanh", "variable": "temperature"})()
+    monkeypatch.setattr(cli_fit, "PROGRESS_CASTS", 5)
+    monkeypatch.setattr(cli_fit, "PROGRESS_CHUNK", 5)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    chunked = cli_fit._fit(ds, args)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: False, raising=False)
+    whole = cli_fit._fit(ds, args)
+    np.testing.assert_allclose(
+        chunked.params["z_max_gradient"], whole.params["z_max_gradient"], rtol=0, atol=1e-9
+    )
+    assert chunked.cast.tolist() == whole.cast.tolist()
+    assert cli_fit.summary_line(whole) == "fitted 12 of 12 casts"
