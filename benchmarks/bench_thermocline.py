@@ -1,8 +1,11 @@
 """Benchmark of the batched thermocline fitter (run on demand, never in tests).
 
-1. 10 000 binned synthetic casts (200 levels, seeded) fitted with the six-parameter
-   model by :func:`ctdkit.thermocline.fit_arrays`, against a plain loop of
-   ``scipy.optimize.curve_fit`` on the same model, data and starting values.
+1. 10 000 casts × 200 levels (seeded) fitted with the six-parameter model by
+   :func:`ctdkit.thermocline.fit_arrays`, against a plain loop of
+   ``scipy.optimize.curve_fit`` of the same model on the same casts and starting
+   values.  Headline: casts the model did not generate (tanh and logistic
+   thermoclines between linear layers with noise; real shared casts shifted,
+   stretched, resampled and noised); beside it, casts of the model itself.
 2. 100 000 casts stored chunked in a netCDF file in /tmp, fitted out of core with
    :func:`ctdkit.fit_thermocline` on a dask ``LocalCluster(n_workers=2)``; prints
    the throughput and the peak memory (client + workers).
@@ -18,9 +21,11 @@ import resource
 import tempfile
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 
+from ctdkit.analytic import SigmoidProfile
 from ctdkit.thermocline import MODELS, fit_arrays, initial_guess
 
 SIX = MODELS["six-parameter"]
@@ -50,63 +55,152 @@ def synthetic(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return z, t + rng.normal(0.0, 0.01, t.shape), pub
 
 
-def bench_batch(n: int) -> None:
+def sigmoid_casts(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Tanh and logistic thermoclines (half each) between linear layers, σ = 0.01 °C, 0–199 m.
+
+    Not the six-parameter model: the fit has to describe a shape it was not made from.
+    The true peak is the depth of the generator's maximum gradient (on a 1 mm grid).
+    """
+    rng = np.random.default_rng(seed)
+    z = np.arange(LEVELS, dtype=np.float64)
+    kind = np.where(np.arange(n) % 2 == 0, "tanh", "logistic")
+    zc, h = rng.uniform(20, 150, n), rng.uniform(1.0, 8.0, n)
+    t0, dt = rng.uniform(15, 28, n), rng.uniform(2, 8, n)
+    gm, gd = rng.uniform(0, 0.01, n), rng.uniform(0, 0.03, n)
+    t = np.empty((n, LEVELS))
+    peak = np.empty(n)
+    fine = np.arange(-30.0, 30.0, 0.001)
+    for k in ("tanh", "logistic"):
+        i = kind == k
+        prof = SigmoidProfile(
+            kind=k,
+            z0=zc[i, None],
+            h=h[i, None],
+            t0=t0[i, None],
+            delta_t=dt[i, None],
+            g_mixed=gm[i, None],
+            g_deep=gd[i, None],
+        )
+        t[i] = prof.temperature(z[None, :])
+        zz = zc[i, None] + fine[None, :]
+        peak[i] = zz[np.arange(i.sum()), np.argmax(prof.gradient(zz), axis=-1)]
+    return z, t + rng.normal(0.0, 0.01, t.shape), peak
+
+
+#: Real casts with a thermocline (MANIFEST.md) that the resampled set is made from.
+REAL = [
+    ("ctd/CTD-spiked-unfiltered.cnv.bz2", "temperature"),
+    ("ctd/ctd.cnv.gz", "temperature"),
+    ("ctd/dPIRX010.cnv", "temperature_2"),
+    ("ctd/SBE19plus.cnv", "temperature"),
+    ("glider/p5420304.nc", "temperature"),
+    ("xbt/XBT.EDF", "temperature"),
+]
+
+
+def real_casts(n: int, seed: int, data) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Real casts of ``REAL`` (0.25 m bins, down leg) shifted by 0–40 m and stretched by
+    0.8–1.25 in depth, resampled on the 1 m grid, with σ = 0.01 °C of noise.
+
+    The true peak: the default fit of the same resampled cast without noise (the
+    question is what the noise moves, not which depth the model calls the peak).
+    """
+    import ctdkit
+    from ctdkit.thermocline.api import _binned  # the fit's own bins
+
+    rng = np.random.default_rng(seed)
+    z = np.arange(LEVELS, dtype=np.float64)
+    base = []
+    for rel, var in REAL:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            ds = ctdkit.read(data / rel)
+        ds = ds.isel(cast=0) if "cast" in ds.dims else ds
+        b = _binned(ds, 0.25)
+        zz, tt = b["depth"].values, b[var].values
+        ok = np.isfinite(zz) & np.isfinite(tt)
+        base.append((zz[ok], tt[ok]))
+    k = rng.integers(0, len(base), n)
+    shift, stretch = rng.uniform(0, 40, n), rng.uniform(0.8, 1.25, n)
+    t = np.full((n, LEVELS), np.nan)
+    for i in range(n):
+        zz, tt = base[k[i]]
+        src = zz * stretch[i] + shift[i]
+        inside = (z >= src[0]) & (z <= src[-1])
+        t[i, inside] = np.interp(z[inside], src, tt)
+    clean = fit_arrays(z, t)
+    peak = clean.values[:, clean.names.index("z_max_gradient")]
+    return z, t + rng.normal(0.0, 0.01, t.shape), peak
+
+
+def _timed(z, t, kw):
+    """Best of three wall times (the machine is shared) of fit_arrays(z, t, **kw)."""
+    best = None
+    for _ in range(3):
+        load = open("/proc/loadavg").read().split()[0]
+        t0, c0 = time.perf_counter(), time.process_time()
+        res = fit_arrays(z, t, **kw)
+        dt, cpu = time.perf_counter() - t0, time.process_time() - c0
+        if best is None or dt < best[0]:
+            best = (dt, cpu, load, res)
+    return best
+
+
+def _curve_fit_loop(z, t, m: int) -> float:
+    """Wall seconds per cast of scipy.optimize.curve_fit of the six-parameter model.
+
+    The same model function and starting values (:func:`initial_guess`), the whole cast.
+    """
     from scipy.optimize import curve_fit
 
-    z, t, pub = synthetic(n, seed=1)
-    fit_arrays(z, t[:50])  # warm-up (and numba compilation)
-    variants = {
-        "default (adaptive multi-start)": {},
-        "one start": {"starts": (1.0,)},
-        "every start (25 width pairs) for every cast": {"restart": None, "chunk_size": 400},
-    }
-    batched = {}
-    for label, kw in variants.items():
-        best = None
-        for _ in range(3):  # best of 3: other jobs share the machine
-            load = open("/proc/loadavg").read().split()[0]
-            t0, c0 = time.perf_counter(), time.process_time()
-            res = fit_arrays(z, t, **kw)
-            dt, cpu = time.perf_counter() - t0, time.process_time() - c0
-            if best is None or dt < best[0]:
-                best = (dt, cpu, load, res)
-        dt, cpu, load, res = best
-        batched[label] = dt
-        i = res.names.index("z_max_gradient")
-        err = np.abs(res.values[:, i] - pub[:, 5])
-        print(
-            f"batched LM, {label}: {n} casts in {dt:.3f} s wall, {cpu:.3f} s CPU "
-            f"(load {load}; {n / dt:,.0f} casts/s); success {res.success.mean():.1%}, "
-            f"median |z_max error| {np.nanmedian(err):.3f} m, "
-            f"mean iterations {res.n_iter.mean():.1f}"
-        )
-
-    # plain curve_fit loop: same model function, same starting values, whole cast
-    m = min(n, 1000)
     g = initial_guess(z, t[:m])
     p0 = SIX.to_public(SIX.guess(g))
 
     def model(zz, *p):
         return SIX.temperature(zz, **dict(zip(SIX.params, p, strict=True)))
 
-    ok = 0
-    c0 = time.process_time()
     t0 = time.perf_counter()
     for k in range(m):
+        ok = np.isfinite(t[k])
         try:
-            curve_fit(model, z, t[k], p0=p0[k], maxfev=2000)
-            ok += 1
+            curve_fit(model, z[ok], t[k, ok], p0=p0[k], maxfev=2000)
         except (RuntimeError, ValueError):
             pass
-    dt_single = (time.perf_counter() - t0) / m
-    cpu_single = (time.process_time() - c0) / m
-    print(
-        f"scipy.optimize.curve_fit loop: {dt_single * 1e3:.2f} ms wall, "
-        f"{cpu_single * 1e3:.2f} ms CPU per cast ({ok}/{m} converged) "
-        f"-> {dt_single * n:.1f} s for {n} casts"
-    )
-    for label, dt in batched.items():
-        print(f"speed-up of the batched fit, {label}: {dt_single * n / dt:.1f}x")
+    return (time.perf_counter() - t0) / m
+
+
+VARIANTS = {
+    "default (peak + column stages)": {},
+    "peak stage only (column=False)": {"column": False},
+    "one start, no hold, peak stage only": {"starts": (1.0,), "anchor": None, "column": False},
+}
+
+
+def bench_batch(n: int, data) -> None:
+    sets = {
+        "tanh/logistic between linear layers": sigmoid_casts(n, seed=2),
+        "resampled real casts": real_casts(n, seed=3, data=data),
+    }
+    z, t, pub = synthetic(n, seed=1)
+    sets["six-parameter model itself (model-generated)"] = (z, t, pub[:, 5])
+    fit_arrays(z, t[:50])  # warm-up (and numba compilation)
+    for name, (z, t, peak) in sets.items():
+        print(f"\n{name}: {n} casts x {LEVELS} levels")
+        single = _curve_fit_loop(z, t, min(n, 300))
+        print(
+            f"  scipy.optimize.curve_fit loop: {single * 1e3:.2f} ms per cast -> "
+            f"{single * n:.1f} s for {n} casts"
+        )
+        for label, kw in VARIANTS.items():
+            dt, cpu, load, res = _timed(z, t, kw)
+            i = res.names.index("z_max_gradient")
+            err = np.abs(res.values[:, i] - peak)
+            print(
+                f"  {label}: {dt:.2f} s wall, {cpu:.2f} s CPU (load {load}); "
+                f"{single * n / dt:.1f}x the curve_fit loop; success {res.success.mean():.1%}; "
+                f"peaks within 0.25 m {np.mean(err <= 0.25):.1%}; "
+                f"mean iterations {res.n_iter.mean():.0f}"
+            )
 
 
 def bench_archive(n: int, chunk: int = 10_000) -> None:
@@ -169,12 +263,14 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--casts", type=int, default=10_000)
     p.add_argument("--archive", type=int, default=100_000)
+    here = Path(__file__).resolve().parents[1]
+    p.add_argument("--data", type=Path, default=here.parent / "shared" / "data")
     args = p.parse_args()
     print(
         f"{os.cpu_count()} CPUs, load average {' '.join(open('/proc/loadavg').read().split()[:3])}"
     )
     if args.casts:
-        bench_batch(args.casts)
+        bench_batch(args.casts, args.data)
     if args.archive:
         bench_archive(args.archive)
 

@@ -602,6 +602,9 @@ COLUMN_PAD = 10.0
 #: Half-width [m] of the interval in which the column fit holds its peak (around the
 #: peak fit's ``z_max_gradient``): the drawn model peaks where the reported peak is.
 COLUMN_HOLD = 0.05
+#: Width pairs of ``starts`` the column stage tries (None: all; its start is the peak fit's peak
+#: with the data's half-height widths).
+COLUMN_STARTS = None
 #: Parameters the two-stage fit takes from the peak (window) stage; all others come
 #: from the column stage.
 PEAK_STAGE = ("z_max_gradient", "max_gradient")
@@ -686,7 +689,7 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
         if mdl.peak_is_max:
             held = (centre - COLUMN_HOLD, centre + COLUMN_HOLD)
     val, se, rss, conv, it = nonlinear_fit(
-        mdl, zc, tc, wc, g, zlo, hi, lm, starts, restart, peak=held
+        mdl, zc, tc, wc, g, zlo, hi, lm, starts[:COLUMN_STARTS], restart, peak=held
     )
     rm = np.sqrt(rss / np.maximum(wc.sum(-1), 1e-300))
     st = np.where(conv, _OK, _NOCONV)
