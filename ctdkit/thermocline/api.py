@@ -197,10 +197,10 @@ class ThermoclineFit:
         def cat_dict(get):
             return {k: cat(lambda f, k=k: get(f)[k]) for k in get(first)}
 
-        casts = [f.cast for f in fits]
-        cast = None
-        if all(c is not None for c in casts):
-            cast = np.concatenate(casts)  # type: ignore[arg-type]
+        casts = [f.cast for f in fits if f.cast is not None]
+        cast: np.ndarray | None = None
+        if len(casts) == len(fits):
+            cast = np.concatenate(casts)
             if all(np.array_equal(c, np.arange(np.size(c))) for c in casts):
                 cast = np.arange(cast.size)  # positions within each part: renumber
         return cls(
