@@ -106,7 +106,7 @@ def real_casts(n: int, seed: int, data) -> tuple[np.ndarray, np.ndarray, np.ndar
     question is what the noise moves, not which depth the model calls the peak).
     """
     import ctdkit
-    from ctdkit.thermocline.api import _binned  # the fit's own bins
+    from ctdkit.thermocline.api import fit_input  # the fit's own bins
 
     rng = np.random.default_rng(seed)
     z = np.arange(LEVELS, dtype=np.float64)
@@ -116,7 +116,7 @@ def real_casts(n: int, seed: int, data) -> tuple[np.ndarray, np.ndarray, np.ndar
             warnings.simplefilter("ignore")
             ds = ctdkit.read(data / rel)
         ds = ds.isel(cast=0) if "cast" in ds.dims else ds
-        b = _binned(ds, 0.25)
+        b = fit_input(ds, 0.25)
         zz, tt = b["depth"].values, b[var].values
         ok = np.isfinite(zz) & np.isfinite(tt)
         base.append((zz[ok], tt[ok]))

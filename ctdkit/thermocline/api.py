@@ -37,7 +37,14 @@ from ctdkit.thermocline.batch import (
 from ctdkit.thermocline.models import DERIVED, ModelName, get_model, param_names
 from ctdkit.variables import CAST_DIM, DEPTH_DIM
 
-__all__ = ["JSON_KEYS", "ThermoclineFit", "fit_thermocline", "fitted_dataset"]
+__all__ = [
+    "JSON_EXTRA",
+    "JSON_KEYS",
+    "ThermoclineFit",
+    "fit_input",
+    "fit_thermocline",
+    "fitted_dataset",
+]
 
 #: Keys of :meth:`ThermoclineFit.summary` (and of ``ctdkit fit --json``) per model.
 JSON_KEYS: dict[str, tuple[str, ...]] = {
@@ -350,7 +357,19 @@ def _prepare_raw(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
     return bin_average(ds, bin_size)
 
 
-def _binned(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
+def fit_input(ds: xr.Dataset, bin_size: float = 0.25) -> xr.Dataset:
+    """The binned cast(s) that :func:`fit_thermocline` fits (``depth`` last, optional ``cast``).
+
+    A binned Dataset as it is; a raw one per cast: the down leg when there is one,
+    samples above the surface left out, levels a bin apart or more kept, else
+    bin-averaged every ``bin_size`` [m].
+
+    Examples
+    --------
+    >>> from ctdkit import datasets
+    >>> fit_input(datasets.load("tanh")).sizes["depth"] > 0
+    True
+    """
     validate_profile(ds)
     if vertical_dim(ds) == DEPTH_DIM:
         return ds
@@ -489,7 +508,7 @@ def fit_thermocline(
     if isinstance(data, xr.Dataset):
         from ctdkit.processing import apply_flags  # flagged samples (QC, Argo) are left out
 
-        ds = _binned(apply_flags(data, variable) if variable in data else data, bin_size)
+        ds = fit_input(apply_flags(data, variable) if variable in data else data, bin_size)
         if variable not in ds.variables:
             raise ProfileSchemaError(
                 f"no variable {variable!r} to fit; found {sorted(map(str, ds.data_vars))}"
@@ -600,7 +619,7 @@ def fitted_dataset(ds: xr.Dataset, fit: ThermoclineFit, *, bin_size: float = 0.2
     >>> float(out["z_max_gradient"]), out.attrs["history"].endswith("model='tanh')")
     (15.0, True)
     """
-    b = _binned(ds, bin_size)
+    b = fit_input(ds, bin_size)
     z = b[DEPTH_DIM].values
     dims = (CAST_DIM, DEPTH_DIM) if fit.is_batch else (DEPTH_DIM,)
     params = fit.to_dataset()
