@@ -68,8 +68,12 @@ def test_fused_six_parameter_normal_equations_match_the_jacobian(compiled):
     if kernel is None:
         pytest.skip("numba not installed")
     rng = np.random.default_rng(3)
-    z = np.broadcast_to(np.linspace(0.137, 59.9, 57), (3, 57))
+    # levels in the mixed layer, the thermocline and the deep layer (the kernel sums the
+    # layers apart), two of them exactly on the kinks z_top = 10 and z_bottom = 30
+    z = np.linspace(0.137, 59.9, 57)
+    z = np.broadcast_to(np.sort(np.concatenate([z[:-2], [10.0, 30.0]])), (3, 57))
     pub = np.concatenate([six_pub(), six_pub(z_top=2.0), six_pub(z_max_gradient=28.0)])
+    assert ((z < pub[:, 4:5]).sum(-1) >= 2).all() and ((z > pub[:, 6:7]).sum(-1) >= 2).all()
     theta = SIX.from_public(pub)
     t = SIX.temperature(z, **SIX._kw(pub)) + rng.normal(0, 0.05, z.shape)
     w = rng.uniform(0, 2, z.shape) * (rng.uniform(size=z.shape) > 0.2)

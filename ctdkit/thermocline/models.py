@@ -353,10 +353,15 @@ def _six_normal_equations(z, t, w, rows, theta, cost, a, g):
     The same Jacobian as :meth:`SixParameterModel.evaluate` (whose numpy code is
     the reference the tests compare this with), for the casts ``rows`` of
     ``z``/``t``/``w`` at parameters ``theta`` (len(rows), 7); levels with
-    ``w == 0`` are skipped.  Compiled with numba when available (``nogil``, so
+    ``w == 0`` are skipped.  In the mixed layer (z ≤ z_t) the Jacobian is
+    (1, −z, 0, …) and in the deep layer (z ≥ z_b) every column but dT/dG_b is a
+    constant, so those levels only add to a few sums (five per layer) and the full
+    7×7 update is made for the thermocline's levels only (the same sums, in another
+    order: equal to rounding).  Compiled with numba when available (``nogil``, so
     threads over blocks of casts run in parallel).
     """
     jj = np.empty(7)
+    cd = np.empty(7)
     for k in range(rows.size):
         i = rows[k]
         t0, ga, gm, gb, zm = theta[k, 0], theta[k, 1], theta[k, 2], theta[k, 3], theta[k, 4]
@@ -366,12 +371,44 @@ def _six_normal_equations(z, t, w, rows, theta, cost, a, g):
             g[k, u] = 0.0
             for v in range(7):
                 a[k, u, v] = 0.0
+        # the deep layer (u_b = 1): every Jacobian column but dT/dG_b is a constant
+        ad, bd = ha * (2.0 / 3.0), hb * (1.0 - 1.0 / 3.0)
+        cd[0] = 1.0
+        cd[1] = ad - zm
+        cd[2] = -(ad + bd)
+        cd[3] = 0.0
+        cd[4] = (gm - ga) - (gm - gb)
+        cd[5] = -(2.0 / 3.0) * (gm - ga) * ha
+        cd[6] = -(2.0 / 3.0) * (gm - gb) * hb
+        tdeep = t0 + ga * cd[1] + gm * cd[2]
+        # sums over the mixed layer (u_a = -1: T = T0 - G_a z) and the deep layer
+        m_w = m_z = m_zz = m_r = m_zr = 0.0
+        d_w = d_3 = d_33 = d_r = d_3r = 0.0
         for m in range(z.shape[1]):
             wm = w[i, m]
             if wm == 0.0:
                 continue
             zz = z[i, m]
             d = zz - zm
+            if d <= -ha:
+                r = t0 - ga * zz - t[i, m]
+                c += wm * r * r
+                m_w += wm
+                m_z += wm * zz
+                m_zz += wm * zz * zz
+                m_r += wm * r
+                m_zr += wm * zz * r
+                continue
+            if d >= hb:
+                j3 = bd - d
+                r = tdeep + gb * j3 - t[i, m]
+                c += wm * r * r
+                d_w += wm
+                d_3 += wm * j3
+                d_33 += wm * j3 * j3
+                d_r += wm * r
+                d_3r += wm * j3 * r
+                continue
             ua = min(max(d / ha, -1.0), 0.0)
             ub = min(max(d / hb, 0.0), 1.0)
             ua2, ub2 = ua * ua, ub * ub
@@ -393,6 +430,26 @@ def _six_normal_equations(z, t, w, rows, theta, cost, a, g):
                 g[k, u] += wj * r
                 for v in range(u + 1):
                     a[k, u, v] += wj * jj[v]
+        # mixed layer: Jacobian (1, -z, 0, ...)
+        g[k, 0] += m_r
+        g[k, 1] -= m_zr
+        a[k, 0, 0] += m_w
+        a[k, 1, 0] -= m_z
+        a[k, 1, 1] += m_zz
+        # deep layer: constant columns cd, and dT/dG_b = b_d - (z - z_m)
+        for u in range(7):
+            if u == 3:
+                g[k, 3] += d_3r
+                for v in range(3):
+                    a[k, 3, v] += cd[v] * d_3
+                a[k, 3, 3] += d_33
+                continue
+            g[k, u] += cd[u] * d_r
+            for v in range(u + 1):
+                if v == 3:
+                    a[k, u, 3] += cd[u] * d_3
+                else:
+                    a[k, u, v] += cd[u] * cd[v] * d_w
         cost[k] = c
         for u in range(7):
             for v in range(u):

@@ -65,10 +65,16 @@ def _lm(
     max_iter: int,
     ftol: float,
     xtol: float,
+    src: np.ndarray | None = None,
 ) -> tuple[FloatArray, ...]:
-    """Batched Levenberg–Marquardt with per-cast damping and box bounds (projection)."""
+    """Batched Levenberg–Marquardt with per-cast damping and box bounds (projection).
+
+    Row ``i`` of ``theta`` (and of ``lo``, ``hi``, ``zlo``) fits the cast ``src[i]`` of
+    ``z``/``t``/``w`` (default: cast ``i``): several starts of one cast share its data.
+    """
     rho = LOSSES[loss]
     n, p = theta.shape
+    src = np.arange(n) if src is None else src
     theta = model.project(np.clip(theta, lo, hi), zlo)
     lam = np.full(n, 1e-3)
     done = np.zeros(n, dtype=bool)
@@ -78,6 +84,7 @@ def _lm(
     fused = FUSED.get(model.name) if loss == "linear" else None
 
     def state(rows, th):
+        rows = src[rows]
         if fused is not None:
             cost = np.empty(rows.size)
             a = np.empty((rows.size, p, p))
@@ -324,13 +331,14 @@ def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None)
 
             th2, cv2, it2, a2, c2 = _lm(
                 model,
-                rep(z),
-                rep(t),
-                rep(w),
+                z,
+                t,
+                w,
                 _start_thetas(model, sub, starts[1:]),
                 rep(lo),
                 rep(hi),
                 rep(zlo),
+                src=np.tile(again, k),
                 **opts,
             )
             allc = np.concatenate([cost[again][None], c2.reshape(k, again.size)])
