@@ -87,6 +87,30 @@ def test_fused_six_parameter_normal_equations_match_the_jacobian(compiled):
     np.testing.assert_allclose(g, np.einsum("nim,nm,nm->ni", jac, w[rows], r), rtol=1e-10)
 
 
+def test_compiled_cast_loop_equals_the_batched_loop(monkeypatch):
+    # the compiled per-cast Levenberg-Marquardt (six-parameter, linear loss) takes the same
+    # steps as the batched numpy loop: same fits to rounding, same iterations and status
+    from ctdkit.thermocline import solver
+
+    if not solver.CAST_LOOP:
+        pytest.skip("numba not installed")
+    rng = np.random.default_rng(11)
+    z = np.arange(0.0, 120.0)
+    zc, h = rng.uniform(20, 90, 40), rng.uniform(1, 6, 40)
+    t = 20 - 0.005 * z - 4 / (1 + np.exp(-(z - zc[:, None]) / h[:, None]))
+    t = t + rng.normal(0, 0.01, t.shape)
+    fits = []
+    for compiled in (True, False):
+        monkeypatch.setattr(solver, "COMPILED_LOOP", compiled)
+        fits.append(fit_arrays(z, t))
+    a, b = fits
+    assert a.success.all()
+    np.testing.assert_array_equal(a.status, b.status)
+    np.testing.assert_array_equal(a.n_iter, b.n_iter)
+    np.testing.assert_allclose(a.values, b.values, rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(a.rmse, b.rmse, rtol=1e-9)
+
+
 @pytest.mark.parametrize("name", ["six-parameter", "tanh", "logistic"])
 def test_gradient_is_minus_dtdz(name):
     m = MODELS[name]

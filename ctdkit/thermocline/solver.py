@@ -7,6 +7,7 @@ from typing import Literal
 
 import numpy as np
 
+from ctdkit._numba import jit, njit
 from ctdkit._typing import FloatArray
 from ctdkit.thermocline.guess import Guess
 from ctdkit.thermocline.models import DERIVED, FUSED, ThermoclineModel, param_names
@@ -28,6 +29,9 @@ Loss = Literal["linear", "soft_l1", "huber", "cauchy"]
 #: Damping at which the Levenberg–Marquardt iteration of a cast has stalled (no downhill
 #: step left): it stops, not converged.
 STALL = 1e12
+#: Use the compiled per-cast loop (:data:`CAST_LOOP`) where a model has one; False: the
+#: batched numpy loop (the reference the tests compare it with).
+COMPILED_LOOP = True
 
 #: Robust losses: rho(s), rho'(s) of the squared scaled residual s.
 LOSSES: dict[str, Callable[[FloatArray], tuple[FloatArray, FloatArray]]] = {
@@ -76,6 +80,23 @@ def _lm(
     n, p = theta.shape
     src = np.arange(n) if src is None else src
     theta = model.project(np.clip(theta, lo, hi), zlo)
+    loop = CAST_LOOP.get(model.name) if loss == "linear" and COMPILED_LOOP else None
+    if loop is not None:
+        return loop(
+            FUSED[model.name],
+            z,
+            t,
+            w,
+            src.astype(np.int64),
+            np.ascontiguousarray(theta),
+            lo,
+            hi,
+            zlo,
+            np.array(model.amplitudes, dtype=np.int64),
+            max_iter,
+            ftol,
+            xtol,
+        )
     lam = np.full(n, 1e-3)
     done = np.zeros(n, dtype=bool)
     conv = np.zeros(n, dtype=bool)
@@ -169,6 +190,164 @@ def _lm(
         act = act[~done[act]]
     return theta, conv, iters, a, cost
 
+
+def _solve_small(a: FloatArray, b: FloatArray, m: FloatArray, x: FloatArray) -> FloatArray:
+    """``a x = b`` for one small system: Gaussian elimination with partial pivoting.
+
+    ``m`` and ``x`` are work arrays of the shapes of ``a`` and ``b`` (``x`` holds the
+    solution).  A singular system (a zero pivot) is solved by least squares
+    (``pinv``), as :func:`_solve`.
+    """
+    p = b.size
+    m[:] = a
+    x[:] = b
+    for c in range(p):
+        piv = c
+        for r in range(c + 1, p):
+            if abs(m[r, c]) > abs(m[piv, c]):
+                piv = r
+        if not m[piv, c] != 0.0:  # zero or NaN pivot: singular
+            x[:] = np.linalg.pinv(a) @ b
+            return x
+        if piv != c:
+            for k in range(p):
+                m[c, k], m[piv, k] = m[piv, k], m[c, k]
+            x[c], x[piv] = x[piv], x[c]
+        for r in range(c + 1, p):
+            f = m[r, c] / m[c, c]
+            for k in range(c, p):
+                m[r, k] -= f * m[c, k]
+            x[r] -= f * x[c]
+    for c in range(p - 1, -1, -1):
+        acc = x[c]
+        for k in range(c + 1, p):
+            acc -= m[c, k] * x[k]
+        x[c] = acc / m[c, c]
+    return x
+
+
+_solve_small = jit(_solve_small)
+
+
+def _lm_cast_loop(kernel, z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol, xtol):
+    """:func:`_lm` of the six-parameter model (linear loss), one cast after the other.
+
+    The same iteration as the batched numpy loop (amplitudes solved first, damping /5
+    on a downhill step and ×8 otherwise, the same stops), compiled: no per-iteration
+    array bookkeeping.  ``kernel`` is the fused normal-equation kernel; the
+    projection is :meth:`SixParameterModel.project`.
+    """
+    n, p = theta.shape
+    nl = lin.size
+    conv = np.zeros(n, dtype=np.bool_)
+    iters = np.zeros(n, dtype=np.int64)
+    a_out = np.zeros((n, p, p))
+    cost_out = np.empty(n)
+    row = np.empty(1, dtype=np.int64)
+    th = np.empty((1, p))
+    c1 = np.empty(1)
+    a1 = np.empty((1, p, p))
+    g1 = np.empty((1, p))
+    a = np.empty((p, p))
+    grad = np.empty(p)
+    cur = np.empty(p)
+    damp = np.empty((p, p))
+    work = np.empty((p, p))
+    step = np.empty(p)
+    sub = np.empty((nl, nl))
+    rhs = np.empty(nl)
+    wsub = np.empty((nl, nl))
+    d = np.empty(nl)
+    for i in range(n):
+        row[0] = src[i]
+        cur[:] = theta[i]
+        th[0] = cur
+        kernel(z, t, w, row, th, c1, a1, g1)
+        cost = c1[0]
+        a[:] = a1[0]
+        grad[:] = g1[0]
+        if np.isfinite(cost) and nl:
+            for u in range(nl):
+                rhs[u] = grad[lin[u]]
+                for v in range(nl):
+                    sub[u, v] = a[lin[u], lin[v]]
+            for u in range(nl):
+                sub[u, u] += 1e-12 * max(sub[u, u], 1e-300)
+            _solve_small(sub, rhs, wsub, d)
+            th[0] = cur
+            for u in range(nl):
+                th[0, lin[u]] -= d[u]
+            kernel(z, t, w, row, th, c1, a1, g1)
+            if np.isfinite(c1[0]) and c1[0] < cost:
+                cur[:] = th[0]
+                cost = c1[0]
+                a[:] = a1[0]
+                grad[:] = g1[0]
+        lam = 1e-3
+        if np.isfinite(cost):
+            for _ in range(max_iter):
+                iters[i] += 1
+                damp[:] = a
+                for u in range(p):
+                    damp[u, u] += lam * max(a[u, u], 1e-12)
+                _solve_small(damp, grad, work, step)
+                for u in range(p):
+                    th[0, u] = min(max(cur[u] - step[u], lo[i, u]), hi[i, u])
+                th[0, 5] = min(th[0, 5], np.log(max(th[0, 4] - zlo[i], 1e-3)))
+                # reduction of the cost predicted by the linearised model for this step
+                pred = 0.0
+                for u in range(p):
+                    step[u] = th[0, u] - cur[u]
+                for u in range(p):
+                    q = 0.0
+                    for v in range(p):
+                        q += a[u, v] * step[v]
+                    pred -= 2.0 * grad[u] * step[u] + step[u] * q
+                flat = pred <= ftol * max(cost, 1e-300)
+                kernel(z, t, w, row, th, c1, a1, g1)
+                if np.isfinite(c1[0]) and c1[0] <= cost:
+                    dmax, tmax = 0.0, 0.0
+                    for u in range(p):
+                        dmax = max(dmax, abs(step[u]))
+                        tmax = max(tmax, abs(cur[u]))
+                    small = (
+                        cost - c1[0] <= ftol * max(cost, 1e-300)
+                        or dmax / (1.0 + tmax) <= xtol
+                        or c1[0] == 0.0
+                    )
+                    cur[:] = th[0]
+                    cost = c1[0]
+                    a[:] = a1[0]
+                    grad[:] = g1[0]
+                    lam = max(lam / 5.0, 1e-12)
+                    if small:
+                        conv[i] = True
+                        break
+                else:
+                    lam *= 8.0
+                    if lam > STALL:
+                        break  # a stall: not converged
+                    if flat:
+                        conv[i] = True
+                        break
+        theta[i] = cur
+        a_out[i] = a
+        cost_out[i] = cost
+    return theta, conv, iters, a_out, cost_out
+
+
+_lm_cast_loop_numba = njit(_lm_cast_loop)
+#: Compiled per-cast Levenberg–Marquardt by model (linear loss; the batched loop otherwise).
+CAST_LOOP = (
+    {}
+    if _lm_cast_loop_numba is None or "six-parameter" not in FUSED
+    else {"six-parameter": _lm_cast_loop_numba}
+)
+
+
+#: Relative cost difference below which two starts' fits count as equally good (the
+#: earlier start is kept): rounding, not the data.
+TIE = 1e-9
 
 #: The model "fits to the noise" when its RMSE is at most this many noise levels.
 MISFIT = 2.0
@@ -342,7 +521,18 @@ def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None)
                 **opts,
             )
             allc = np.concatenate([cost[again][None], c2.reshape(k, again.size)])
-            best = np.argmin(np.where(np.isfinite(allc), allc, np.inf), axis=0)
+            allc = np.where(np.isfinite(allc), allc, np.inf)
+            # of the starts whose cost is the least to rounding (TIE: a peak that is free
+            # between two levels), the one whose peak is nearest the data's (g.z_max), else
+            # the first: the choice does not depend on rounding
+            tied = allc <= allc.min(axis=0) * (1 + TIE)
+            if model.peak_index is not None:
+                zk = np.concatenate([theta[again][None], th2.reshape(k, again.size, -1)])[
+                    :, :, model.peak_index
+                ]
+                off = np.abs(zk - g.z_max[again])
+                tied &= off <= np.where(tied, off, np.inf).min(axis=0)
+            best = np.argmax(tied, axis=0)
             pick = (best - 1) * again.size + np.arange(again.size)
             use = best > 0
             iters[again] += it2.reshape(k, again.size).sum(0)
