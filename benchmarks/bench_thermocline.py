@@ -29,6 +29,7 @@ from ctdkit.analytic import SigmoidProfile
 from ctdkit.thermocline import MODELS, fit_arrays, initial_guess
 
 SIX = MODELS["six-parameter"]
+SIX_PEAK = SIX.params.index("z_max_gradient")
 LEVELS = 200
 
 
@@ -70,20 +71,23 @@ def sigmoid_casts(n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray
     t = np.empty((n, LEVELS))
     peak = np.empty(n)
     fine = np.arange(-30.0, 30.0, 0.001)
-    for k in ("tanh", "logistic"):
-        i = kind == k
-        prof = SigmoidProfile(
-            kind=k,
-            z0=zc[i, None],
-            h=h[i, None],
-            t0=t0[i, None],
-            delta_t=dt[i, None],
-            g_mixed=gm[i, None],
-            g_deep=gd[i, None],
-        )
-        t[i] = prof.temperature(z[None, :])
-        zz = zc[i, None] + fine[None, :]
-        peak[i] = zz[np.arange(i.sum()), np.argmax(prof.gradient(zz), axis=-1)]
+    # 200 casts at a time: the 1 mm grid of the whole batch would take 14 GB
+    for s in range(0, n, 200):
+        j = np.arange(s, min(s + 200, n))
+        for k in ("tanh", "logistic"):
+            i = j[kind[j] == k]
+            prof = SigmoidProfile(
+                kind=k,
+                z0=zc[i, None],
+                h=h[i, None],
+                t0=t0[i, None],
+                delta_t=dt[i, None],
+                g_mixed=gm[i, None],
+                g_deep=gd[i, None],
+            )
+            t[i] = prof.temperature(z[None, :])
+            zz = zc[i, None] + fine[None, :]
+            peak[i] = zz[np.arange(i.size), np.argmax(prof.gradient(zz), axis=-1)]
     return z, t + rng.normal(0.0, 0.01, t.shape), peak
 
 
@@ -98,14 +102,20 @@ REAL = [
 ]
 
 
-def real_casts(n: int, seed: int, data) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def real_casts(n: int, seed: int, data) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
     """Real casts of ``REAL`` (0.25 m bins, down leg) shifted by 0–40 m and stretched by
     0.8–1.25 in depth, resampled on the 1 m grid, with σ = 0.01 °C of noise.
 
-    The true peak: the default fit of the same resampled cast without noise (the
-    question is what the noise moves, not which depth the model calls the peak).
+    Two references for the peak: ``"noise-free fit"``, the default fit of the same
+    resampled cast without noise (what the noise moves), and ``"source peak"``, the
+    default fit of the source cast on its 0.25 m bins mapped by the same shift and
+    stretch (independent of the resampling and of the fit of the resampled cast).
+    The third array, ``"binned maximum"``, is the 1 m-binned gradient maximum of the
+    noise-free resampled cast (:func:`ctdkit.thermocline_depth`): how far the
+    resampling itself moves a peak.
     """
     import ctdkit
+    from ctdkit.thermocline import thermocline_depth
     from ctdkit.thermocline.api import fit_input  # the fit's own bins
 
     rng = np.random.default_rng(seed)
@@ -128,9 +138,27 @@ def real_casts(n: int, seed: int, data) -> tuple[np.ndarray, np.ndarray, np.ndar
         src = zz * stretch[i] + shift[i]
         inside = (z >= src[0]) & (z <= src[-1])
         t[i, inside] = np.interp(z[inside], src, tt)
+    source = np.array([fit_arrays(zz, tt).values[0, SIX_PEAK] for zz, tt in base])
     clean = fit_arrays(z, t)
-    peak = clean.values[:, clean.names.index("z_max_gradient")]
-    return z, t + rng.normal(0.0, 0.01, t.shape), peak
+    binned, _ = thermocline_depth(np.broadcast_to(z, t.shape), t)
+    peaks = {
+        "noise-free fit": clean.values[:, SIX_PEAK],
+        "source peak": source[k] * stretch + shift,
+        "binned maximum": np.asarray(binned),
+    }
+    return z, t + rng.normal(0.0, 0.01, t.shape), peaks
+
+
+def reference_scatter(peaks: dict[str, np.ndarray]) -> None:
+    """How well the references of the resampled real casts agree with each other."""
+    src = peaks["source peak"]
+    for name in ("noise-free fit", "binned maximum"):
+        err = np.abs(peaks[name] - src)
+        print(
+            f"  reference scatter: {name} vs source peak: within 0.25 m "
+            f"{np.mean(err <= 0.25):.1%}, 0.5 m {np.mean(err <= 0.5):.1%}, "
+            f"1 m {np.mean(err <= 1.0):.1%}"
+        )
 
 
 def _timed(z, t, kw):
@@ -177,15 +205,17 @@ VARIANTS = {
 
 
 def bench_batch(n: int, data) -> None:
-    sets = {
-        "tanh/logistic between linear layers": sigmoid_casts(n, seed=2),
-        "resampled real casts": real_casts(n, seed=3, data=data),
-    }
+    z, t, peak = sigmoid_casts(n, seed=2)
+    sets = {"tanh/logistic between linear layers": (z, t, {"generator": peak})}
+    sets["resampled real casts"] = real_casts(n, seed=3, data=data)
     z, t, pub = synthetic(n, seed=1)
-    sets["six-parameter model itself (model-generated)"] = (z, t, pub[:, 5])
+    sets["six-parameter model itself (model-generated)"] = (z, t, {"generator": pub[:, 5]})
     fit_arrays(z, t[:50])  # warm-up (and numba compilation)
-    for name, (z, t, peak) in sets.items():
+    for name, (z, t, peaks) in sets.items():
         print(f"\n{name}: {n} casts x {LEVELS} levels")
+        if "source peak" in peaks:
+            reference_scatter(peaks)
+            peaks = {k: v for k, v in peaks.items() if k != "binned maximum"}
         single = _curve_fit_loop(z, t, min(n, 300))
         print(
             f"  scipy.optimize.curve_fit loop: {single * 1e3:.2f} ms per cast -> "
@@ -194,12 +224,15 @@ def bench_batch(n: int, data) -> None:
         for label, kw in VARIANTS.items():
             dt, cpu, load, res = _timed(z, t, kw)
             i = res.names.index("z_max_gradient")
-            err = np.abs(res.values[:, i] - peak)
+            within = ", ".join(
+                f"{np.mean(np.abs(res.values[:, i] - ref) <= 0.25):.1%}"
+                + ("" if len(peaks) == 1 else f" of the {key}")
+                for key, ref in peaks.items()
+            )
             print(
                 f"  {label}: {dt:.2f} s wall, {cpu:.2f} s CPU (load {load}); "
                 f"{single * n / dt:.1f}x the curve_fit loop; success {res.success.mean():.1%}; "
-                f"peaks within 0.25 m {np.mean(err <= 0.25):.1%}; "
-                f"mean iterations {res.n_iter.mean():.0f}"
+                f"peaks within 0.25 m {within}; mean iterations {res.n_iter.mean():.0f}"
             )
 
 
