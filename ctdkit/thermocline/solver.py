@@ -83,7 +83,6 @@ def _lm(
     loop = CAST_LOOP.get(model.name) if loss == "linear" and COMPILED_LOOP else None
     if loop is not None:
         return loop(
-            FUSED[model.name],
             z,
             t,
             w,
@@ -229,13 +228,19 @@ def _solve_small(a: FloatArray, b: FloatArray, m: FloatArray, x: FloatArray) -> 
 _solve_small = jit(_solve_small)
 
 
-def _lm_cast_loop(kernel, z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol, xtol):
+#: The fused normal-equation kernel the compiled loop calls (a global, so that the
+#: compiled loop is cached on disk: a kernel passed as an argument is not).
+_six_kernel = FUSED.get("six-parameter")
+
+
+def _lm_cast_loop(z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol, xtol):
     """:func:`_lm` of the six-parameter model (linear loss), one cast after the other.
 
     The same iteration as the batched numpy loop (amplitudes solved first, damping /5
     on a downhill step and ×8 otherwise, the same stops), compiled: no per-iteration
-    array bookkeeping.  ``kernel`` is the fused normal-equation kernel; the
-    projection is :meth:`SixParameterModel.project`.
+    array bookkeeping.  The normal equations are the fused kernel's
+    (:data:`~ctdkit.thermocline.models.FUSED`); the projection is
+    :meth:`SixParameterModel.project`.
     """
     n, p = theta.shape
     nl = lin.size
@@ -262,7 +267,7 @@ def _lm_cast_loop(kernel, z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol,
         row[0] = src[i]
         cur[:] = theta[i]
         th[0] = cur
-        kernel(z, t, w, row, th, c1, a1, g1)
+        _six_kernel(z, t, w, row, th, c1, a1, g1)
         cost = c1[0]
         a[:] = a1[0]
         grad[:] = g1[0]
@@ -277,7 +282,7 @@ def _lm_cast_loop(kernel, z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol,
             th[0] = cur
             for u in range(nl):
                 th[0, lin[u]] -= d[u]
-            kernel(z, t, w, row, th, c1, a1, g1)
+            _six_kernel(z, t, w, row, th, c1, a1, g1)
             if np.isfinite(c1[0]) and c1[0] < cost:
                 cur[:] = th[0]
                 cost = c1[0]
@@ -304,7 +309,7 @@ def _lm_cast_loop(kernel, z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol,
                         q += a[u, v] * step[v]
                     pred -= 2.0 * grad[u] * step[u] + step[u] * q
                 flat = pred <= ftol * max(cost, 1e-300)
-                kernel(z, t, w, row, th, c1, a1, g1)
+                _six_kernel(z, t, w, row, th, c1, a1, g1)
                 if np.isfinite(c1[0]) and c1[0] <= cost:
                     dmax, tmax = 0.0, 0.0
                     for u in range(p):
