@@ -351,8 +351,9 @@ CAST_LOOP = (
 
 
 #: Relative cost difference below which two starts' fits count as equally good (the
-#: earlier start is kept): rounding, not the data.
-TIE = 1e-9
+#: one whose peak is nearest the data's is kept): rounding (a few hundred units in the
+#: last place of a sum over the levels), not the data.
+TIE = 1e-13
 
 #: The model "fits to the noise" when its RMSE is at most this many noise levels.
 MISFIT = 2.0
