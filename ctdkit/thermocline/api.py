@@ -30,16 +30,21 @@ from ctdkit.profile import (
     vertical_dim,
 )
 from ctdkit.thermocline.batch import (
-    MAX_RMSE,
-    STATUS_MESSAGES,
     fit_arrays,
-    min_levels,
+    status_messages,
     succeeded,
 )
 from ctdkit.thermocline.models import DERIVED, ModelName, get_model, param_names
 from ctdkit.variables import CAST_DIM, DEPTH_DIM
 
-__all__ = ["JSON_KEYS", "ThermoclineFit", "fit_thermocline", "fitted_dataset"]
+__all__ = [
+    "JSON_EXTRA",
+    "JSON_KEYS",
+    "ThermoclineFit",
+    "fit_input",
+    "fit_thermocline",
+    "fitted_dataset",
+]
 
 #: Keys of :meth:`ThermoclineFit.summary` (and of ``ctdkit fit --json``) per model.
 JSON_KEYS: dict[str, tuple[str, ...]] = {
@@ -79,6 +84,8 @@ JSON_KEYS: dict[str, tuple[str, ...]] = {
     ),
 }
 JSON_KEYS["logistic"] = JSON_KEYS["tanh"]
+#: Keys every row also carries: the standard error of each parameter, then these.
+JSON_EXTRA = ("rmse_column", "n_levels", "message")
 
 _UNITS = {
     "surface_temperature": "degree_Celsius",
@@ -139,6 +146,24 @@ class ThermoclineFit:
         The ``cast`` coordinate of a batch (None for one cast).
     attrs : dict
         Fit options and provenance (copied into :meth:`to_dataset`).
+    rmse_peak : float or numpy.ndarray
+        RMS residual of the peak (window) stage [°C].
+    rmse_column : float or numpy.ndarray
+        RMS difference between the drawn model and the 1 m-binned cast from the
+        shallowest level to ``z_bottom + (z_bottom - z_top)`` [°C].
+    column : bool or numpy.ndarray
+        True where the column stage succeeded: every parameter but
+        ``z_max_gradient`` and ``max_gradient`` (from the peak stage) is the column
+        fit's, and ``rmse``/``n`` are over the column.  False: every parameter is
+        the peak window fit's.
+    model_params : dict, optional
+        Parameters of the model that :meth:`predict` and :meth:`gradient` evaluate
+        (the column fit's own; default ``params``).
+    depth_range : (float, float) or (numpy.ndarray, numpy.ndarray)
+        Depths [m] of the shallowest and deepest level the drawn model was fitted
+        to (the column, else the peak window): the range it describes.
+    status : int or numpy.ndarray
+        Status code (:data:`~ctdkit.thermocline.STATUS_MESSAGES`).
     """
 
     model: str
@@ -150,6 +175,58 @@ class ThermoclineFit:
     message: Any
     cast: np.ndarray | None = None
     attrs: dict = field(default_factory=dict)
+    rmse_peak: Any = np.nan
+    rmse_column: Any = np.nan
+    column: Any = False
+    model_params: Mapping[str, Any] | None = None
+    depth_range: tuple[Any, Any] = (np.nan, np.nan)
+    status: Any = None
+
+    @classmethod
+    def concat(cls, fits: list[ThermoclineFit]) -> ThermoclineFit:
+        """One batch result from the results of consecutive batches (same model and options).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> z = np.arange(0.0, 60.0, 0.5)
+        >>> t = np.stack([20 - 4 * np.tanh((z - c) / 3) for c in (15.0, 25.0, 35.0)])
+        >>> fits = [fit_thermocline(z, t[i:j], model="tanh") for i, j in ((0, 2), (2, 3))]
+        >>> both = ThermoclineFit.concat(fits)
+        >>> np.round(both.params["z_max_gradient"], 3).tolist(), both.cast.tolist()
+        ([15.0, 25.0, 35.0], [0, 1, 2])
+        """
+        first = fits[0]
+
+        def cat(get):
+            return np.concatenate([np.atleast_1d(get(f)) for f in fits])
+
+        def cat_dict(get):
+            return {k: cat(lambda f, k=k: get(f)[k]) for k in get(first)}
+
+        casts = [f.cast for f in fits if f.cast is not None]
+        cast: np.ndarray | None = None
+        if len(casts) == len(fits):
+            cast = np.concatenate(casts)
+            if all(np.array_equal(c, np.arange(np.size(c))) for c in casts):
+                cast = np.arange(cast.size)  # positions within each part: renumber
+        return cls(
+            model=first.model,
+            params=cat_dict(lambda f: f.params),
+            stderr=cat_dict(lambda f: f.stderr),
+            rmse=cat(lambda f: f.rmse),
+            n=cat(lambda f: f.n),
+            success=cat(lambda f: f.success),
+            message=cat(lambda f: np.asarray(f.message, dtype=object)),
+            cast=cast,
+            attrs=first.attrs,
+            rmse_peak=cat(lambda f: f.rmse_peak),
+            rmse_column=cat(lambda f: f.rmse_column),
+            column=cat(lambda f: f.column),
+            model_params=cat_dict(lambda f: f.model_params or f.params),
+            depth_range=(cat(lambda f: f.depth_range[0]), cat(lambda f: f.depth_range[1])),
+            status=cat(lambda f: f.status),
+        )
 
     @property
     def is_batch(self) -> bool:
@@ -158,7 +235,8 @@ class ThermoclineFit:
 
     def _pub(self) -> FloatArray:
         mdl = get_model(self.model)
-        cols = [np.atleast_1d(np.asarray(self.params[k], dtype=np.float64)) for k in mdl.params]
+        drawn = self.params if self.model_params is None else self.model_params
+        cols = [np.atleast_1d(np.asarray(drawn[k], dtype=np.float64)) for k in mdl.params]
         return np.stack(cols, axis=-1)
 
     def _call(self, what: str, z: ArrayLike) -> FloatArray:
@@ -184,21 +262,31 @@ class ThermoclineFit:
         return self._call("gradient", z)
 
     def summary(self) -> dict[str, Any] | list[dict[str, Any]]:
-        """The values of :data:`JSON_KEYS` for this model: a dict, or a list for a batch."""
+        """The values of :data:`JSON_KEYS`, ``<param>_stderr`` and :data:`JSON_EXTRA` per cast.
+
+        A dict, or a list of dicts for a batch (what ``ctdkit fit --json`` prints).
+        """
         keys = JSON_KEYS[self.model]
+        pars = [k for k in keys if k not in ("rmse", "success")]
+        extra = {
+            "rmse": self.rmse,
+            "success": self.success,
+            "rmse_column": self.rmse_column,
+            "n_levels": self.n,
+            "message": self.message,
+        }
+        cast: dict[str, Any] = {
+            **{k: extra.get(k, self.params.get(k)) for k in keys},
+            **{f"{k}_stderr": self.stderr[k] for k in pars},
+            **{k: extra[k] for k in JSON_EXTRA},
+        }
+        kinds = {"success": bool, "n_levels": int, "message": str}
 
         def one(i: int | None) -> dict[str, Any]:
-            out: dict[str, Any] = {}
-            for k in keys:
-                if k == "rmse":
-                    v = self.rmse
-                elif k == "success":
-                    v = self.success
-                else:
-                    v = self.params[k]
-                v = v if i is None else np.asarray(v)[i]
-                out[k] = bool(v) if k == "success" else float(v)
-            return out
+            return {
+                k: kinds.get(k, float)(v if i is None else np.asarray(v)[i])
+                for k, v in cast.items()
+            }
 
         if not self.is_batch:
             return one(None)
@@ -228,6 +316,15 @@ class ThermoclineFit:
             {"long_name": "RMS residual", "units": "degree_Celsius"},
         )
         data["n"] = (dims, np.asarray(self.n), {"long_name": "Levels used by the fit"})
+        for k, long in (
+            ("rmse_peak", "RMS residual of the peak (window) fit"),
+            ("rmse_column", "RMS difference of the model and the 1 m-binned cast"),
+        ):
+            data[k] = (
+                dims,
+                np.asarray(getattr(self, k)),
+                {"long_name": long, "units": "degree_Celsius"},
+            )
         data["success"] = (dims, np.asarray(self.success), {"long_name": "Fit succeeded"})
         data["message"] = (
             dims,
@@ -260,12 +357,30 @@ def _prepare_raw(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
     return bin_average(ds, bin_size)
 
 
-def _binned(ds: xr.Dataset, bin_size: float) -> xr.Dataset:
+def fit_input(ds: xr.Dataset, bin_size: float = 0.25) -> xr.Dataset:
+    """The binned cast(s) that :func:`fit_thermocline` fits (``depth`` last, optional ``cast``).
+
+    A binned Dataset as it is; a raw one per cast: the down leg when there is one,
+    samples above the surface left out, levels a bin apart or more kept, else
+    bin-averaged every ``bin_size`` [m].
+
+    Examples
+    --------
+    >>> from ctdkit import datasets
+    >>> fit_input(datasets.load("tanh")).sizes["depth"] > 0
+    True
+    """
     validate_profile(ds)
     if vertical_dim(ds) == DEPTH_DIM:
         return ds
     if CAST_DIM in ds["temperature"].dims:
         casts = [_prepare_raw(ds.isel({CAST_DIM: i}), bin_size) for i in range(ds.sizes[CAST_DIM])]
+        # each cast has its own levels (and bins): variables of the depth axis and another,
+        # such as depth_bounds, differ between casts and do not belong to the stack
+        casts = [
+            c.drop_vars([k for k, v in c.variables.items() if DEPTH_DIM in v.dims and v.ndim > 1])
+            for c in casts
+        ]
         out = xr.concat(casts, dim=CAST_DIM, join="outer", combine_attrs="drop_conflicts")
         if CAST_DIM in ds.coords:
             out = out.assign_coords({CAST_DIM: ds[CAST_DIM].values})
@@ -280,32 +395,29 @@ def _kernel(depth, temperature, weights, *, model, **kw):
     z2 = np.broadcast_to(depth, temperature.shape).reshape(t2.shape)
     w2 = None if weights is None else np.broadcast_to(weights, temperature.shape).reshape(t2.shape)
     res = fit_arrays(z2, t2, model, weights=w2, **kw)
-    p = res.values.shape[-1]
-    return (
-        res.values.reshape(*lead, p),
-        res.stderr.reshape(*lead, p),
-        res.rmse.reshape(lead),
-        res.n.reshape(lead),
-        res.status.reshape(lead),
-        res.delta_t.reshape(lead),
-    )
+    msg = status_messages(res)
+    out = []
+    for k, _, _ in _FIELDS:
+        a = msg if k == "message" else getattr(res, k)
+        out.append(a.reshape(lead + a.shape[1:]))
+    return tuple(out)
 
 
-def _messages(
-    status, n, delta_t, rmse, *, need: int, min_delta_t: float, max_iter: int, max_rmse
-) -> np.ndarray:
-    out = np.empty(np.shape(status), dtype=object)
-    for idx in np.ndindex(out.shape):
-        out[idx] = STATUS_MESSAGES[int(status[idx])].format(
-            n=int(n[idx]),
-            need=need,
-            delta_t=float(delta_t[idx]),
-            min_delta_t=min_delta_t,
-            max_iter=max_iter,
-            rmse=float(np.asarray(rmse)[idx]),
-            max_rmse=max_rmse,
-        )
-    return out
+#: Per-cast outputs of the kernel: name, has a ``parameter`` axis, dtype.
+_FIELDS = (
+    ("values", True, np.float64),
+    ("stderr", True, np.float64),
+    ("model_values", True, np.float64),
+    ("rmse", False, np.float64),
+    ("rmse_peak", False, np.float64),
+    ("rmse_column", False, np.float64),
+    ("n", False, np.int64),
+    ("status", False, np.int64),
+    ("column_status", False, np.int64),
+    ("depth_min", False, np.float64),
+    ("depth_max", False, np.float64),
+    ("message", False, object),
+)
 
 
 def fit_thermocline(
@@ -356,10 +468,12 @@ def fit_thermocline(
         in ``message``; ``'raise'``: raise :class:`~ctdkit.exceptions.CtdkitError`
         for the first failed cast.
     prepare : bool, default True
-        Run :func:`ctdkit.prepare` on a raw Dataset first, so samples in air,
-        pressure glitches, the surface soak, loops and everything but the down
-        leg are left out (a binned cast, a stack or a chain is left alone).
-        ``False`` fits the raw samples as they are (after their QC flags).
+        Run :func:`ctdkit.prepare` on a raw Dataset first with its bad-sample
+        rules (in air, pressure glitches, stuck values), which are then left
+        out; the leg is chosen by the fit itself (the down leg, above), so an
+        up leg or a glider yo still fits.  A binned cast, a stack or a chain is
+        left alone.  ``False`` fits the raw samples as they are (after their QC
+        flags).
     min_points, min_delta_t, max_iter
         See :func:`ctdkit.thermocline.fit_arrays` (``min_delta_t`` [°C]: a cast
         whose drop across its strongest gradient is smaller has no thermocline).
@@ -402,11 +516,12 @@ def fit_thermocline(
     if isinstance(data, xr.Dataset):
         from ctdkit.qc.dataset import apply_flags  # flagged samples (QC, Argo) are left out
 
-        if prepare:
+        if prepare:  # bad samples only: the fit selects its own leg (select_leg), and a
+            # glider's up leg has no down leg for prepare to keep
             from ctdkit.qc.prepare import prepare as prepare_cast
 
-            data = prepare_cast(data)
-        ds = _binned(apply_flags(data, variable) if variable in data else data, bin_size)
+            data = prepare_cast(data, surface_soak=False, down_leg=False, loops=False)
+        ds = fit_input(apply_flags(data, variable) if variable in data else data, bin_size)
         if variable not in ds.variables:
             raise ProfileSchemaError(
                 f"no variable {variable!r} to fit; found {sorted(map(str, ds.data_vars))}"
@@ -430,14 +545,14 @@ def fit_thermocline(
             func,
             *ins,
             input_core_dims=[[DEPTH_DIM]] * len(ins),
-            output_core_dims=[["parameter"], ["parameter"], [], [], [], []],
+            output_core_dims=[["parameter"] if par else [] for _, par, _ in _FIELDS],
             dask="parallelized",
-            output_dtypes=[np.float64, np.float64, np.float64, np.int64, np.int64, np.float64],
+            output_dtypes=[dt for _, _, dt in _FIELDS],
             dask_gufunc_kwargs={"output_sizes": {"parameter": p}},
         )
-        packed = xr.Dataset(dict(zip(("v", "se", "rmse", "n", "status", "dt"), outs, strict=True)))
+        packed = xr.Dataset(dict(zip([k for k, _, _ in _FIELDS], outs, strict=True)))
         packed = packed.compute()
-        vals = [np.asarray(packed[k].values) for k in ("v", "se", "rmse", "n", "status", "dt")]
+        vals = {k: np.asarray(packed[k].values) for k, _, _ in _FIELDS}
         if CAST_DIM in packed.dims and CAST_DIM in ds.coords:
             cast_coord = ds[CAST_DIM].values
         elif CAST_DIM in packed.dims:
@@ -454,30 +569,23 @@ def fit_thermocline(
                 f"{z.shape} and temperature {t.shape}"
             )
         wt = None if weights is None else as_float_array(weights, "weights")
-        vals = list(_kernel(z, t, wt, model=model, **kw))
+        vals = dict(
+            zip([k for k, _, _ in _FIELDS], _kernel(z, t, wt, model=model, **kw), strict=True)
+        )
         if t.ndim > 1:
             cast_coord = np.arange(t.shape[0])
-    values, stderr, rmse, n, status, dtv = vals
     names = param_names(mdl)
-    need = min_levels(mdl, min_points)
-    msg = _messages(
-        status,
-        n,
-        dtv,
-        rmse,
-        need=need,
-        min_delta_t=min_delta_t,
-        max_iter=max_iter,
-        max_rmse=kw.get("max_rmse", MAX_RMSE),
-    )
-    scalar = np.ndim(rmse) == 0
+    status, msg = vals["status"], vals["message"]
+    scalar = np.ndim(status) == 0
 
     def conv(a):
         return a.item() if scalar else a
 
-    params = {k: conv(values[..., i]) for i, k in enumerate(names)}
-    errs = {k: conv(stderr[..., i]) for i, k in enumerate(names)}
+    params = {k: conv(vals["values"][..., i]) for i, k in enumerate(names)}
+    errs = {k: conv(vals["stderr"][..., i]) for i, k in enumerate(names)}
+    drawn = {k: conv(vals["model_values"][..., i]) for i, k in enumerate(names)}
     success = succeeded(status)
+    column = vals["column_status"] == 0
     attrs = {
         "min_delta_t": min_delta_t,
         "max_iter": max_iter,
@@ -489,12 +597,18 @@ def fit_thermocline(
         model=mdl.name,
         params=params,
         stderr=errs,
-        rmse=conv(rmse),
-        n=int(n) if scalar else n,
+        rmse=conv(vals["rmse"]),
+        n=int(vals["n"]) if scalar else vals["n"],
         success=bool(success) if scalar else success,
         message=str(msg[()]) if scalar else msg,
         cast=cast_coord,
         attrs=attrs,
+        rmse_peak=conv(vals["rmse_peak"]),
+        rmse_column=conv(vals["rmse_column"]),
+        column=bool(column) if scalar else column,
+        model_params=drawn,
+        depth_range=(conv(vals["depth_min"]), conv(vals["depth_max"])),
+        status=int(status) if scalar else status,
     )
     if errors == "raise" and not np.all(success):
         first = int(np.flatnonzero(np.ravel(~success))[0])
@@ -518,7 +632,7 @@ def fitted_dataset(ds: xr.Dataset, fit: ThermoclineFit, *, bin_size: float = 0.2
     >>> float(out["z_max_gradient"]), out.attrs["history"].endswith("model='tanh')")
     (15.0, True)
     """
-    b = _binned(ds, bin_size)
+    b = fit_input(ds, bin_size)
     z = b[DEPTH_DIM].values
     dims = (CAST_DIM, DEPTH_DIM) if fit.is_batch else (DEPTH_DIM,)
     params = fit.to_dataset()

@@ -7,6 +7,7 @@ from typing import Literal
 
 import numpy as np
 
+from ctdkit._numba import LazyKernel, jit, njit
 from ctdkit._typing import FloatArray
 from ctdkit.thermocline.guess import Guess
 from ctdkit.thermocline.models import DERIVED, FUSED, ThermoclineModel, param_names
@@ -16,6 +17,7 @@ __all__ = [
     "HOLD",
     "LOSSES",
     "MISFIT",
+    "STALL",
     "Loss",
     "has_peak",
     "hold_peak",
@@ -24,6 +26,12 @@ __all__ = [
 ]
 
 Loss = Literal["linear", "soft_l1", "huber", "cauchy"]
+#: Damping at which the Levenberg–Marquardt iteration of a cast has stalled (no downhill
+#: step left): it stops, not converged.
+STALL = 1e12
+#: Use the compiled per-cast loop (:data:`CAST_LOOP`) where a model has one; False: the
+#: batched numpy loop (the reference the tests compare it with).
+COMPILED_LOOP = True
 
 #: Robust losses: rho(s), rho'(s) of the squared scaled residual s.
 LOSSES: dict[str, Callable[[FloatArray], tuple[FloatArray, FloatArray]]] = {
@@ -61,11 +69,33 @@ def _lm(
     max_iter: int,
     ftol: float,
     xtol: float,
+    src: np.ndarray | None = None,
 ) -> tuple[FloatArray, ...]:
-    """Batched Levenberg–Marquardt with per-cast damping and box bounds (projection)."""
+    """Batched Levenberg–Marquardt with per-cast damping and box bounds (projection).
+
+    Row ``i`` of ``theta`` (and of ``lo``, ``hi``, ``zlo``) fits the cast ``src[i]`` of
+    ``z``/``t``/``w`` (default: cast ``i``): several starts of one cast share its data.
+    """
     rho = LOSSES[loss]
     n, p = theta.shape
+    src = np.arange(n) if src is None else src
     theta = model.project(np.clip(theta, lo, hi), zlo)
+    loop = CAST_LOOP.get(model.name) if loss == "linear" and COMPILED_LOOP else None
+    if loop is not None:
+        return loop(
+            z,
+            t,
+            w,
+            src.astype(np.int64),
+            np.ascontiguousarray(theta),
+            lo,
+            hi,
+            zlo,
+            np.array(model.amplitudes, dtype=np.int64),
+            max_iter,
+            ftol,
+            xtol,
+        )
     lam = np.full(n, 1e-3)
     done = np.zeros(n, dtype=bool)
     conv = np.zeros(n, dtype=bool)
@@ -74,6 +104,7 @@ def _lm(
     fused = FUSED.get(model.name) if loss == "linear" else None
 
     def state(rows, th):
+        rows = src[rows]
         if fused is not None:
             cost = np.empty(rows.size)
             a = np.empty((rows.size, p, p))
@@ -143,17 +174,201 @@ def _lm(
         lam[idx] = np.maximum(lam[idx] / 5.0, 1e-12)
         worse = act[~better]
         lam[worse] *= 8.0
-        stuck = worse[lam[worse] > 1e12]
-        flat_idx = act[flat & ~better]
+        stuck = worse[lam[worse] > STALL]
+        # a step predicted to gain nothing is a minimum, unless only a damping of 1e12 or
+        # more made it so small (a stall)
+        flat = flat & ~better & (lam[act] < STALL)
+        flat_idx = act[flat]
         conv[flat_idx] = True
         done[flat_idx] = True
         conv[idx[small]] = True
-        conv[stuck] = True  # no downhill step left: a (local) minimum
+        # a stall (no downhill step left at damping >= 1e12) is not a verified minimum: the cast
+        # leaves the batch unconverged
         done[idx[small]] = True
         done[stuck] = True
         act = act[~done[act]]
     return theta, conv, iters, a, cost
 
+
+def _solve_small(a: FloatArray, b: FloatArray, m: FloatArray, x: FloatArray) -> FloatArray:
+    """``a x = b`` for one small system: Gaussian elimination with partial pivoting.
+
+    ``m`` and ``x`` are work arrays of the shapes of ``a`` and ``b`` (``x`` holds the
+    solution).  A singular system (a zero pivot) is solved by least squares
+    (``pinv``), as :func:`_solve`.
+    """
+    p = b.size
+    m[:] = a
+    x[:] = b
+    for c in range(p):
+        piv = c
+        for r in range(c + 1, p):
+            if abs(m[r, c]) > abs(m[piv, c]):
+                piv = r
+        if not m[piv, c] != 0.0:  # zero or NaN pivot: singular
+            x[:] = np.linalg.pinv(a) @ b
+            return x
+        if piv != c:
+            for k in range(p):
+                m[c, k], m[piv, k] = m[piv, k], m[c, k]
+            x[c], x[piv] = x[piv], x[c]
+        for r in range(c + 1, p):
+            f = m[r, c] / m[c, c]
+            for k in range(c, p):
+                m[r, k] -= f * m[c, k]
+            x[r] -= f * x[c]
+    for c in range(p - 1, -1, -1):
+        acc = x[c]
+        for k in range(c + 1, p):
+            acc -= m[c, k] * x[k]
+        x[c] = acc / m[c, c]
+    return x
+
+
+_solve_small = jit(_solve_small)
+
+
+#: The fused normal-equation kernel the compiled loop calls (a global, so that the
+#: compiled loop is cached on disk: a kernel passed as an argument is not).
+_six_kernel = FUSED.get("six-parameter")
+
+
+def _lm_cast_loop(z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol, xtol):
+    """:func:`_lm` of the six-parameter model (linear loss), one cast after the other.
+
+    The same iteration as the batched numpy loop (amplitudes solved first, damping /5
+    on a downhill step and ×8 otherwise, the same stops), compiled: no per-iteration
+    array bookkeeping.  The normal equations are the fused kernel's
+    (:data:`~ctdkit.thermocline.models.FUSED`); the projection is
+    :meth:`SixParameterModel.project`.
+    """
+    n, p = theta.shape
+    nl = lin.size
+    conv = np.zeros(n, dtype=np.bool_)
+    iters = np.zeros(n, dtype=np.int64)
+    a_out = np.zeros((n, p, p))
+    cost_out = np.empty(n)
+    row = np.empty(1, dtype=np.int64)
+    th = np.empty((1, p))
+    c1 = np.empty(1)
+    a1 = np.empty((1, p, p))
+    g1 = np.empty((1, p))
+    a = np.empty((p, p))
+    grad = np.empty(p)
+    cur = np.empty(p)
+    damp = np.empty((p, p))
+    work = np.empty((p, p))
+    step = np.empty(p)
+    sub = np.empty((nl, nl))
+    rhs = np.empty(nl)
+    wsub = np.empty((nl, nl))
+    d = np.empty(nl)
+    for i in range(n):
+        row[0] = src[i]
+        cur[:] = theta[i]
+        th[0] = cur
+        _six_kernel(z, t, w, row, th, c1, a1, g1)
+        cost = c1[0]
+        a[:] = a1[0]
+        grad[:] = g1[0]
+        if np.isfinite(cost) and nl:
+            for u in range(nl):
+                rhs[u] = grad[lin[u]]
+                for v in range(nl):
+                    sub[u, v] = a[lin[u], lin[v]]
+            for u in range(nl):
+                sub[u, u] += 1e-12 * max(sub[u, u], 1e-300)
+            _solve_small(sub, rhs, wsub, d)
+            th[0] = cur
+            for u in range(nl):
+                th[0, lin[u]] -= d[u]
+            _six_kernel(z, t, w, row, th, c1, a1, g1)
+            if np.isfinite(c1[0]) and c1[0] < cost:
+                cur[:] = th[0]
+                cost = c1[0]
+                a[:] = a1[0]
+                grad[:] = g1[0]
+        lam = 1e-3
+        if np.isfinite(cost):
+            for _ in range(max_iter):
+                iters[i] += 1
+                damp[:] = a
+                for u in range(p):
+                    damp[u, u] += lam * max(a[u, u], 1e-12)
+                _solve_small(damp, grad, work, step)
+                for u in range(p):
+                    th[0, u] = min(max(cur[u] - step[u], lo[i, u]), hi[i, u])
+                th[0, 5] = min(th[0, 5], np.log(max(th[0, 4] - zlo[i], 1e-3)))
+                # reduction of the cost predicted by the linearised model for this step
+                pred = 0.0
+                for u in range(p):
+                    step[u] = th[0, u] - cur[u]
+                for u in range(p):
+                    q = 0.0
+                    for v in range(p):
+                        q += a[u, v] * step[v]
+                    pred -= 2.0 * grad[u] * step[u] + step[u] * q
+                flat = pred <= ftol * max(cost, 1e-300)
+                _six_kernel(z, t, w, row, th, c1, a1, g1)
+                if np.isfinite(c1[0]) and c1[0] <= cost:
+                    dmax, tmax = 0.0, 0.0
+                    for u in range(p):
+                        dmax = max(dmax, abs(step[u]))
+                        tmax = max(tmax, abs(cur[u]))
+                    small = (
+                        cost - c1[0] <= ftol * max(cost, 1e-300)
+                        or dmax / (1.0 + tmax) <= xtol
+                        or c1[0] == 0.0
+                    )
+                    cur[:] = th[0]
+                    cost = c1[0]
+                    a[:] = a1[0]
+                    grad[:] = g1[0]
+                    lam = max(lam / 5.0, 1e-12)
+                    if small:
+                        conv[i] = True
+                        break
+                else:
+                    lam *= 8.0
+                    if lam > STALL:
+                        break  # a stall: not converged
+                    if flat:
+                        conv[i] = True
+                        break
+        theta[i] = cur
+        a_out[i] = a
+        cost_out[i] = cost
+    return theta, conv, iters, a_out, cost_out
+
+
+class _CastLoop(LazyKernel):
+    """The lazily compiled cast loop: its global kernel is compiled first.
+
+    numba types the globals of a function when it compiles it, and a
+    :class:`~ctdkit._numba.LazyKernel` is no numba type: the fused kernel is
+    swapped for its dispatcher just before the loop is compiled.
+    """
+
+    def compiled(self):  # noqa: ANN201
+        global _six_kernel
+        if isinstance(_six_kernel, LazyKernel):
+            _six_kernel = _six_kernel.compiled()
+        return super().compiled()
+
+
+_lm_cast_loop_numba = _CastLoop(_lm_cast_loop) if njit(_lm_cast_loop) is not None else None
+#: Compiled per-cast Levenberg–Marquardt by model (linear loss; the batched loop otherwise).
+CAST_LOOP = (
+    {}
+    if _lm_cast_loop_numba is None or "six-parameter" not in FUSED
+    else {"six-parameter": _lm_cast_loop_numba}
+)
+
+
+#: Relative cost difference below which two starts' fits count as equally good (the
+#: one whose peak is nearest the data's is kept): rounding (a few hundred units in the
+#: last place of a sum over the levels), not the data.
+TIE = 1e-13
 
 #: The model "fits to the noise" when its RMSE is at most this many noise levels.
 MISFIT = 2.0
@@ -316,17 +531,29 @@ def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None)
 
             th2, cv2, it2, a2, c2 = _lm(
                 model,
-                rep(z),
-                rep(t),
-                rep(w),
+                z,
+                t,
+                w,
                 _start_thetas(model, sub, starts[1:]),
                 rep(lo),
                 rep(hi),
                 rep(zlo),
+                src=np.tile(again, k),
                 **opts,
             )
             allc = np.concatenate([cost[again][None], c2.reshape(k, again.size)])
-            best = np.argmin(np.where(np.isfinite(allc), allc, np.inf), axis=0)
+            allc = np.where(np.isfinite(allc), allc, np.inf)
+            # of the starts whose cost is the least to rounding (TIE: a peak that is free
+            # between two levels), the one whose peak is nearest the data's (g.z_max), else
+            # the first: the choice does not depend on rounding
+            tied = allc <= allc.min(axis=0) * (1 + TIE)
+            if model.peak_index is not None:
+                zk = np.concatenate([theta[again][None], th2.reshape(k, again.size, -1)])[
+                    :, :, model.peak_index
+                ]
+                off = np.abs(zk - g.z_max[again])
+                tied &= off <= np.where(tied, off, np.inf).min(axis=0)
+            best = np.argmax(tied, axis=0)
             pick = (best - 1) * again.size + np.arange(again.size)
             use = best > 0
             iters[again] += it2.reshape(k, again.size).sum(0)
