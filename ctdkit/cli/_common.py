@@ -286,7 +286,8 @@ def check_replay(args: argparse.Namespace, config: Any) -> None:
             duration / config.dt,
             f"--duration {duration:.10g} / dt {config.dt:g}: steps",
         )
-    check_limit("max_depth_m", config.z_bottom, "z_bottom [m]")
+    # z_bottom: --z-bottom is a DEPTH (bounded where parsed) and ctdkit.esc.make_field
+    # bounds every config before a field is built
     start = getattr(args, "start_depth", None)
     if start is not None and not config.z_top <= start <= config.z_bottom:
         raise ValueError(

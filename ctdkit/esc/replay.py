@@ -409,7 +409,14 @@ def make_field(
     leg: str = "down",
     time_varying: bool = False,
 ) -> Field:
-    """Build the environment from any supported ``source`` (see :func:`replay`)."""
+    """Build the environment from any supported ``source`` (see :func:`replay`).
+
+    ``config.z_bottom`` is bounded first (``max_depth_m`` of :mod:`ctdkit.limits`):
+    every replay, batch and tracker builds its field here, before anything is allocated.
+    """
+    from ctdkit.limits import check_limit
+
+    check_limit("max_depth_m", config.z_bottom, "z_bottom [m]")
     if isinstance(source, Field):
         return source
     if isinstance(source, str):
@@ -497,9 +504,6 @@ def replay(
     (15.0, 0.224)
     """
     base = ESCConfig() if config is None else config
-    from ctdkit.limits import check_limit  # bounded work (#19): the API, not only the CLI
-
-    check_limit("max_depth_m", base.z_bottom, "z_bottom [m]")  # before a field is built
     field = make_field(
         source, base, duration=2500.0 if duration is None else duration, leg=leg,
         time_varying=time_varying,
@@ -612,7 +616,6 @@ def _run_mission(
 
     dt = config.dt
     check_limit("max_replay_steps", duration / dt, f"duration {duration:.10g} s / dt {dt:g} s")
-    check_limit("max_depth_m", config.z_bottom, "z_bottom [m]")
     n_total = int(round(duration / dt))
     stride = max(1, int(round(record_dt / dt)))
     if start_depth is not None and not np.isfinite(float(start_depth)):
