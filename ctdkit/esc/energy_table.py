@@ -10,15 +10,53 @@ from __future__ import annotations
 import numpy as np
 
 from ctdkit.esc.config import ESCConfig
-from ctdkit.esc.replay import replay
+from ctdkit.esc.replay import ReplayResult, replay
 
-__all__ = ["TABLE_6_2_NOISE", "table_6_2"]
+__all__ = ["TABLE_6_2_NOISE", "table_6_2", "table_6_2_mission"]
 
 #: Sensor noise [°C per sensor] of the thesis's final scheme (§6.8 adds noise without
 #: giving σ): 0.004 °C, the accuracy class of a CTD thermistor (SBE 19plus: 0.005 °C),
 #: chosen without looking at the energies.  With it this curve gives 4106 / 4896 / 25540 J
 #: (+2 / −16 / −15 %); only σ in 0.0042–0.0048 °C would put all three within 15 %.
 TABLE_6_2_NOISE = 0.004
+
+
+def table_6_2_mission(
+    period: float,
+    noise: float = TABLE_6_2_NOISE,
+    *,
+    rng: int = 0,
+    dt: float = 1e-3,
+    record_dt: float = 1.0,
+) -> ReplayResult:
+    """One mission of table 6.2: 2500 s on the eq. 6.2 parabola, table 6.3, ω = 2π/T.
+
+    Parameters
+    ----------
+    period : float
+        Perturbation period T [s].
+    noise : float, default TABLE_6_2_NOISE (0.004 °C)
+        Sensor noise σ [°C per sensor].
+    rng : int, default 0
+        Seed of the noise.
+    dt : float, default 1e-3
+        Simulation step [s] (the thesis's).
+    record_dt : float, default 1.0
+        Time step of the recorded series [s] (energy and crossings are counted at
+        every simulation step whatever it is).
+
+    Returns
+    -------
+    ReplayResult
+
+    Examples
+    --------
+    >>> r = table_6_2_mission(30.0, dt=1e-2)
+    >>> r.metrics.crossings
+    131
+    """
+    cfg = ESCConfig(omega=2 * np.pi / period, noise=float(noise), dt=dt)
+    return replay("thesis-parabola", cfg, duration=2500.0, record_dt=record_dt, rng=rng)
 
 
 def table_6_2(
@@ -59,14 +97,13 @@ def table_6_2(
     """
     rows = []
     for period in periods:
-        cfg = ESCConfig(omega=2 * np.pi / period, noise=float(noise), dt=dt)
-        m = replay("thesis-parabola", cfg, duration=2500.0, record_dt=1.0, rng=rng).metrics
+        r = table_6_2_mission(period, noise, rng=rng, dt=dt)
         rows.append(
             {
                 "T_s": float(period),
-                "omega": float(cfg.omega),
-                "energy_J": m.energy_J,
-                "crossings": m.crossings,
+                "omega": float(r.config.omega),
+                "energy_J": r.metrics.energy_J,
+                "crossings": r.metrics.crossings,
             }
         )
     return rows

@@ -569,10 +569,10 @@ def _energy_run(ctx: Context, period: float, noise: float, chart: Any) -> dict[s
     interpolated instead of ctdkit's curve (None without the chart); both are
     means over the 10 ms record times the duration.
     """
-    from ctdkit.esc import ESCConfig, power, replay
+    from ctdkit.esc import power
+    from ctdkit.esc.energy_table import table_6_2_mission
 
-    cfg = ESCConfig(omega=2 * math.pi / period, noise=noise)
-    r = replay("thesis-parabola", cfg, duration=2500.0, rng=ctx.seed, record_dt=0.01)
+    r = table_6_2_mission(period, noise, rng=ctx.seed, record_dt=0.01)
     t, f = times(r), r.series["F"].values
     side = np.sign(r.series["z"].values - r.series["z_true"].values)
     last = t >= t[-1] - STEADY_WINDOW
