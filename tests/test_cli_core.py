@@ -49,3 +49,28 @@ def test_top_level_help_and_version(run_cli):
     assert r.returncode == 0 and r.stdout.startswith("ctdkit ")
     r = run_cli("nope")
     assert r.returncode == 2 and "invalid choice" in r.stderr
+
+
+def test_closed_stdout_pipe_is_quiet(shared_data):
+    # `ctdkit convert FILE - | head -c 1`: the reader goes away; no "Broken pipe" error
+    # line, no traceback, exit 141 (128 + SIGPIPE) as Unix tools report it
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ctdkit", "convert", shared_data / "ctd" / "dPIRX010.cnv", "-"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        stdin=subprocess.DEVNULL,
+        env=env,
+    )
+    assert os.read(proc.stdout.fileno(), 1)  # one byte: the rest (145 kB) cannot fit the pipe
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    proc.stderr.close()
+    assert proc.wait(timeout=120) == 141, err
+    assert "Broken pipe" not in err and "Traceback" not in err, err

@@ -141,6 +141,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("ctdkit: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader of stdout has gone (``ctdkit ... | head``): stop quietly, as Unix
+        # tools do, and point stdout at /dev/null so the final flush cannot fail again
+        _silence_stdout()
+        return 141
     except MemoryError:
         if debug:
             raise
@@ -157,6 +162,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"ctdkit {args.command}: error: {msg}", file=sys.stderr)
         return 1
     return int(status or 0)
+
+
+def _silence_stdout() -> None:
+    """Point the file descriptor of ``sys.stdout`` at /dev/null (after a broken pipe)."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # stdout is not a real file (a test's capture)
+        pass
 
 
 class _OneLineWarnings:
