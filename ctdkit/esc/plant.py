@@ -411,6 +411,39 @@ class Plant:
         e = self.rng.normal(0.0, self.config.noise, (size, self.config.n_sensors))
         return -(e @ self._sensors[1])
 
+    def sensor_noise(self, n: int) -> FloatArray:
+        """Noise [°C] of each sensor at each of the next ``n`` steps, flat (empty without noise).
+
+        The draw :meth:`run` makes for ``n`` steps; one draw for the whole run
+        gives the same numbers as one draw per call.
+        """
+        if self.rng is None:
+            return self._empty
+        return self.rng.normal(0.0, self.config.noise, self.config.n_sensors * int(n))
+
+    def state_arrays(self) -> tuple[Any, ...]:
+        """The arguments of :func:`simulate` this plant owns, in its order.
+
+        Vehicle state (z, m, previous reference), ESC state, ESC buffer,
+        parameter vector, the field's ``z0``, ``dz``, table and times and the
+        true max-gradient depth; a compiled caller (a tracker's loop,
+        :func:`ctdkit.trackers.kernels.run_tracker`) passes them on with
+        :attr:`sensors` (updated in place, as by :meth:`run`).
+        """
+        f = self.field
+        c = self.ctrl
+        return (self.vs, c.state, c.buffer, c.params, f.z0, f.dz, f.temperature, f.times, self._zt)
+
+    @property
+    def sensors(self) -> FloatArray:
+        """Sensor offsets [m] and least-squares weights [1/m] (``ESCConfig.sensor_weights``)."""
+        return self._sensors
+
+    def advanced(self, steps: int, rows: int) -> None:
+        """Count ``steps`` steps and ``rows`` rows of :attr:`out` run by a compiled caller."""
+        self.k += int(steps)
+        self.row += int(rows)
+
     def run(self, n: int, ref: FloatArray | None, code: int) -> tuple[int, int]:
         """Advance ``n`` steps with the reference ``ref`` (None: the built-in ESC).
 
@@ -421,25 +454,22 @@ class Plant:
             return self.row, self.row
         # keep the stride phase global: first sample of this phase index k
         first = (-self.k) % self.stride
-        noise = self._empty
-        if self.rng is not None:
-            noise = self.rng.normal(0.0, self.config.noise, self.config.n_sensors * n)
-        f = self.field
+        vs, es, buf, p, z0, dz, table, times, ztrue = self.state_arrays()
         rows = self.sim(
             n,
             self.k * self.config.dt,
             self._empty if ref is None else ref[:n],
             float(code),
-            self.vs,
-            self.ctrl.state,
-            self.ctrl.buffer,
-            self.ctrl.params,
-            f.z0,
-            f.dz,
-            f.temperature,
-            f.times,
-            self._zt,
-            noise,
+            vs,
+            es,
+            buf,
+            p,
+            z0,
+            dz,
+            table,
+            times,
+            ztrue,
+            self.sensor_noise(n),
             self.stride,
             self.out[:, self.row :],
             self.acc,

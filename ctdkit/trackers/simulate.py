@@ -37,6 +37,7 @@ from ctdkit.esc.mission import STATE_CODES
 from ctdkit.esc.plant import Y_NEXT, Plant
 from ctdkit.esc.replay import reachable_truth, scaled_field
 from ctdkit.trackers.base import Tracker
+from ctdkit.trackers.kernels import new_state, pack, run_tracker, unpack
 
 __all__ = [
     "LOCK_TIME",
@@ -276,14 +277,11 @@ def track(
         h = max(1, int(round(sample_dt / dt)))
         n_samples = -(-n // h)
         noise = plant.noise(n_samples)
-        t_s, est_s = np.empty(n_samples), np.empty(n_samples)
-        top, bottom = config.z_top, config.z_bottom
-        acc, vs, step, follow = plant.acc, plant.vs, tracker.step, plant.follow
-        for i in range(n_samples):
-            t = i * h * dt
-            r = step(t, float(vs[0]), float(acc[Y_NEXT] + noise[i]))
-            t_s[i], est_s[i] = t, tracker.estimate
-            follow(min(max(r, top), bottom), h)
+        packed = pack(tracker)
+        if packed is None:
+            t_s, est_s = _run_python(plant, tracker, noise, n_samples, h, config)
+        else:
+            t_s, est_s = _run_compiled(plant, tracker, packed, noise, n_samples, h, z0, config)
         out = plant.out[:, : plant.row]
         est = est_s[np.searchsorted(t_s, out[0] + 1e-9 * dt, side="right") - 1]
     time = out[0].copy()
@@ -336,6 +334,73 @@ def track(
         },
     )
     return TrackResult(series, metrics, field)
+
+
+def _run_python(
+    plant: Plant, tracker: Tracker, noise: np.ndarray, n_samples: int, h: int, config: ESCConfig
+) -> tuple[np.ndarray, np.ndarray]:
+    """The tracker's Python :meth:`~Tracker.step` every ``h`` steps over the compiled plant.
+
+    The loop of every user-defined tracker, and the reference of the compiled
+    loop of the built-in ones (:func:`_run_compiled`).  Returns the time and
+    estimate of each sample.
+    """
+    dt = config.dt
+    t_s, est_s = np.empty(n_samples), np.empty(n_samples)
+    top, bottom = config.z_top, config.z_bottom
+    acc, vs, step, follow = plant.acc, plant.vs, tracker.step, plant.follow
+    for i in range(n_samples):
+        t = i * h * dt
+        r = step(t, float(vs[0]), float(acc[Y_NEXT] + noise[i]))
+        t_s[i], est_s[i] = t, tracker.estimate
+        follow(min(max(r, top), bottom), h)
+    return t_s, est_s
+
+
+def _run_compiled(
+    plant: Plant,
+    tracker: Tracker,
+    p: np.ndarray,
+    noise: np.ndarray,
+    n_samples: int,
+    h: int,
+    z0: float,
+    config: ESCConfig,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The loop of :func:`_run_python` for a built-in tracker, compiled (:func:`run_tracker`).
+
+    The sensor noise of every step is drawn at once (the same numbers as the
+    per-sample draws of :meth:`Plant.run`); at the end the tracker's
+    ``estimate`` and ``mode`` are those of the compiled state.
+    """
+    s, bins = new_state(p)
+    n = plant.remaining
+    t_s, est_s = np.empty(n_samples), np.empty(n_samples)
+    rows = run_tracker(
+        p,
+        s,
+        bins,
+        z0,
+        n,
+        h,
+        config.dt,
+        config.z_top,
+        config.z_bottom,
+        np.ascontiguousarray(noise, dtype=np.float64),
+        *plant.state_arrays(),
+        plant.sensor_noise(n),
+        plant.stride,
+        plant.out,
+        plant.acc,
+        plant.sensors,
+        t_s,
+        est_s,
+    )
+    if rows < 0:  # pragma: no cover - the bin table spans the limits and their range again
+        raise RuntimeError(f"tracker {tracker.name!r}: the vehicle left the depth-bin table")
+    plant.advanced(n, rows)
+    unpack(tracker, p, s)
+    return t_s, est_s
 
 
 def _metrics(

@@ -1,0 +1,166 @@
+"""The compiled tracker loop (issue #16 item 4): the same trajectories as the Python ``step()``.
+
+:func:`ctdkit.trackers.track` runs a built-in tracker through the compiled
+:func:`ctdkit.trackers.kernels.run_tracker`; any other class (here: a subclass
+that adds nothing) through its Python ``step()``, which is the reference.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ctdkit.esc import ESCConfig, field_from_dataset
+from ctdkit.trackers import TRACKERS, Tracker, make_tracker, track
+from ctdkit.trackers.kernels import KINDS, pack, pairwise_sum
+
+CFG = ESCConfig(dt=0.01)
+BUILT_IN = [name for name in TRACKERS if name != "esc"]
+SERIES = ("z", "zref", "estimate", "y", "F", "P")
+
+
+def python_twin(trk: Tracker) -> Tracker:
+    """A copy of ``trk`` whose class is a plain subclass: ``track`` runs its Python ``step()``."""
+    twin = copy.deepcopy(trk)
+    twin.__class__ = type(f"Python{type(trk).__name__}", (type(trk),), {})
+    assert pack(twin) is None
+    return twin
+
+
+def assert_same_run(source, trk, cfg=CFG, **kwargs):
+    """Run ``trk`` compiled and its Python twin; require the same series (1e-12) and metrics."""
+    twin = python_twin(trk)
+    fast = track(source, trk, cfg, **kwargs)
+    slow = track(source, twin, cfg, **kwargs)
+    for name in SERIES:
+        a, b = fast.series[name].values, slow.series[name].values
+        assert a.shape == b.shape
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12, err_msg=name)
+    assert fast.metrics.crossings == slow.metrics.crossings
+    assert fast.metrics.energy_J == pytest.approx(slow.metrics.energy_J, rel=1e-12)
+    for key, value in fast.metrics.row().items():
+        other = slow.metrics.row()[key]
+        assert (value is None) == (other is None), key
+        if value is not None and not isinstance(value, str):
+            assert value == pytest.approx(other, rel=1e-12, abs=1e-12, nan_ok=True), key
+    # the tracker object ends where its Python twin ends
+    assert trk.mode == twin.mode
+    assert trk.estimate == pytest.approx(twin.estimate, abs=1e-12, nan_ok=True)
+    return fast
+
+
+@pytest.mark.parametrize("name", BUILT_IN)
+@pytest.mark.parametrize(
+    ("source", "start", "kwargs"),
+    [
+        ("gaussian", 10.0, {}),
+        ("tanh", 3.0, {"rng": 7}),  # sensor noise (config below), seeded
+        ("time-varying", 6.0, {}),  # the thermocline moves: T(z, t)
+    ],
+)
+def test_compiled_loop_equals_python_step(name, source, start, kwargs):
+    cfg = CFG.replace(noise=0.002) if "rng" in kwargs else CFG
+    trk = make_tracker(name, cfg)
+    assert type(trk) in KINDS
+    r = assert_same_run(source, trk, cfg, duration=600.0, start_depth=start, **kwargs)
+    assert np.isfinite(r.series["z"].values).all()
+
+
+@pytest.mark.parametrize("name", BUILT_IN)
+def test_compiled_loop_on_a_real_cast(shared_data, name):
+    from ctdkit.io import read
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        field = field_from_dataset(read(shared_data / "ctd/SBE19plus.cnv"))
+    cfg = CFG.replace(z_bottom=float(field.depth[-1]))
+    assert_same_run(field, make_tracker(name, cfg), cfg, duration=800.0, start_depth=2.0)
+
+
+def test_compiled_loop_on_a_recorded_chain(shared_data):
+    from ctdkit.io import read
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        chain = read(shared_data / "lake/Sparkling.daily.wtr")
+        field = field_from_dataset(chain, time_varying=True)
+    cfg = ESCConfig(dt=0.05, z_bottom=15.0)
+    for trk in (make_tracker("esc-scan", cfg, rescan=300.0), make_tracker("band", cfg)):
+        assert_same_run(field, trk, cfg, duration=1200.0, start_depth=3.0)
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    name=st.sampled_from(BUILT_IN),
+    start=st.floats(1.0, 29.0),
+    sample_dt=st.sampled_from([0.01, 0.05, 0.1, 0.25]),
+    seed=st.integers(0, 2**16),
+    sigma=st.floats(0.7, 4.0),
+)
+def test_compiled_loop_equals_python_step_any_start(name, start, sample_dt, seed, sigma):
+    from ctdkit.analytic import GaussianProfile
+
+    cfg = CFG.replace(noise=0.001)
+    prof = GaussianProfile(g=0.3, sigma=sigma)
+    assert_same_run(prof, make_tracker(name, cfg), cfg, duration=300.0, start_depth=start,
+                    rng=seed, sample_dt=sample_dt, record_dt=0.05)  # fmt: skip
+
+
+@settings(max_examples=10, deadline=None)
+@given(
+    options=st.sampled_from(
+        [
+            ("esc-newton", {"a2": 0.3, "omega": 0.4, "k_newton": 0.3, "trust": 1.0}),
+            ("esc-newton", {"memory": 30.0, "warmup": 0.0, "flat_gradient": 0.05}),
+            ("esc-profile", {"bin_size": 0.25, "speed": 0.4, "rescan": 150.0}),
+            ("threshold", {"g_ref": 0.2, "z_span": 0.0, "bin_size": 1.0}),
+            ("threshold", {"thr_tc": 0.8, "thr_bot": 0.5, "thr_top": 0.1}),
+            ("peak", {"g_ref": 1.0, "extension": 0.0, "fraction": 0.3}),
+            ("peak", {"g_min": 0.9, "speed": 0.5}),
+            ("band", {"reprofile_period": 100.0, "min_band": 6.0}),
+        ]
+    ),
+    start=st.floats(0.0, 30.0),
+)
+def test_compiled_loop_equals_python_step_any_parameters(options, start):
+    name, kwargs = options
+    assert_same_run("gaussian", make_tracker(name, CFG, **kwargs), CFG, duration=400.0,
+                    start_depth=start)  # fmt: skip
+
+
+def test_user_trackers_run_their_python_step():
+    class Counting(Tracker):
+        name = "counting"
+
+        def reset(self, t, z):
+            self.calls, self.estimate = 0, math.nan
+
+        def step(self, t, z, y):
+            self.calls += 1
+            return 12.0
+
+    trk = Counting()
+    r = track("gaussian", trk, CFG, duration=10.0, start_depth=10.0)
+    assert trk.calls == 100 and pack(trk) is None
+    assert r.series["zref"].values[-1] == pytest.approx(12.0)
+    with pytest.raises(RuntimeError, match=r"call reset\(t, z\) first"):
+        Counting().step(0.0, 1.0, 0.0)
+
+
+@pytest.mark.parametrize("name", BUILT_IN)
+def test_step_before_reset_still_refused(name):
+    with pytest.raises(RuntimeError, match=r"call reset\(t, z\) first"):
+        make_tracker(name, CFG).step(0.0, 1.0, 0.0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.floats(-1e3, 1e3), min_size=1, max_size=600))
+def test_pairwise_sum_is_numpy_mean(values):
+    a = np.array(values)
+    assert pairwise_sum(a, 0, a.size) / a.size == np.mean(a)
