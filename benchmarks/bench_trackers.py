@@ -2,13 +2,15 @@
 
 Run on demand from the repository root (takes several minutes)::
 
-    python benchmarks/bench_trackers.py [--duration 2500] [--dt 0.01] [--quick]
+    python benchmarks/bench_trackers.py [--duration 2500] [--dt 0.01] [--quick] [--speed]
 
 Writes ``docs/user/trackers_suite.csv`` (the table of docs/user/70_trackers.rst),
 ``docs/user/trackers_goal.csv``, ``docs/user/trackers_recorded.csv`` (recorded
 T(z, t): the lake chain and glider logs; ``--recorded`` runs only that) and the
 figures ``docs/_static/trackers_*.png``,
 and prints everything.  Real casts are taken from ``../shared/data`` when found.
+``--speed`` prints only the speed table (CPU time of ``track()`` per tracker:
+compiled loop, Python ``step()`` path, original; ≈ 20 s).
 """
 
 from __future__ import annotations
@@ -230,14 +232,58 @@ def figures(cfg: ESCConfig, data: Path | None) -> None:
         print(f"wrote docs/_static/trackers_{name}.png")
 
 
-def speed(cfg: ESCConfig) -> None:
-    for name in TRACKERS:
-        trk = make_tracker(name, cfg)
-        t0 = time.perf_counter()
-        track("gaussian", trk, cfg, duration=300.0, start_depth=10.0)
-        dt = time.perf_counter() - t0
-        n = 300.0 / cfg.dt
-        print(f"speed {name:12s}: {dt:5.2f} s for {n:.0f} steps ({dt / n * 1e6:.1f} µs/step)")
+#: CPU time [s] of track() before the compiled plant (commit 5597a35^, the whole closed loop
+#: in Python), measured on this machine by this speed() at 2500 s / Δt = 10 ms and 500 s /
+#: Δt = 1 ms (gaussian profile, start 10 m, median of 3 after warm-up).
+ORIGINAL = {
+    0.01: {"esc": 0.738, "esc-newton": 1.753, "esc-scan": 1.675, "esc-profile": 1.623,
+           "threshold": 0.807, "peak": 0.781, "band": 0.787},
+    0.001: {"esc": 1.722, "esc-newton": 3.785, "esc-scan": 3.243, "esc-profile": 2.263,
+            "threshold": 1.581, "peak": 1.612, "band": 1.923},
+}  # fmt: skip
+
+
+def _cpu(run, repeats: int) -> float:
+    """Median CPU time [s] of ``run()`` over ``repeats`` calls (after one warm-up call)."""
+    run()
+    times = []
+    for _ in range(repeats):
+        t0 = time.process_time()
+        run()
+        times.append(time.process_time() - t0)
+    return float(np.median(times))
+
+
+def speed(repeats: int = 5) -> pd.DataFrame:
+    """CPU time of track() per tracker: compiled loop vs the Python step() path vs the original.
+
+    The Python path is what a user-defined tracker gets (here: each built-in
+    tracker's class subclassed, so track() calls its Python ``step``).  Compile
+    time is excluded (warm-up call; numba's cache is on).
+    """
+    rows = []
+    for dt, duration in ((0.01, 2500.0), (0.001, 500.0)):
+        cfg = ESCConfig(dt=dt)
+        for name in TRACKERS:
+
+            def run(
+                python: bool = False, name: str = name, cfg: ESCConfig = cfg, duration=duration
+            ) -> None:
+                trk = make_tracker(name, cfg)
+                if python and name != "esc":
+                    trk.__class__ = type("Python" + type(trk).__name__, (type(trk),), {})
+                track("gaussian", trk, cfg, duration=duration, start_depth=10.0)
+
+            fast = _cpu(run, repeats)
+            slow = fast if name == "esc" else _cpu(lambda: run(True), max(1, repeats // 2))
+            orig = ORIGINAL[dt][name]
+            rows.append({"tracker": name, "dt_s": dt, "duration_s": duration,
+                         "original_s": orig, "python_step_s": round(slow, 4),
+                         "compiled_s": round(fast, 4),
+                         "speedup": round(orig / fast, 1) if orig else None})  # fmt: skip
+            print(f"speed dt={dt:g} {name:12s}: {fast:.4f} s compiled, {slow:.3f} s Python step, "
+                  f"{orig:.3f} s original ({orig / fast:.0f}x)")  # fmt: skip
+    return pd.DataFrame(rows)
 
 
 def main() -> None:
@@ -247,13 +293,17 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="only the goal sweep and speed")
     ap.add_argument("--recorded", action="store_true", help="only the recorded T(z, t) comparison")
     ap.add_argument("--no-recorded", action="store_true", help="skip the recorded comparison")
+    ap.add_argument("--speed", action="store_true", help="only the speed table")
     args = ap.parse_args()
     cfg = ESCConfig(dt=args.dt)
     data = shared_data()
     if args.recorded:
         recorded(cfg, data)
         return
-    speed(cfg)
+    if args.speed:
+        print(speed().to_string(index=False))
+        return
+    speed()
     goal_sweep(cfg, 600.0)
     if args.quick:
         return

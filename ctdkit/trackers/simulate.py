@@ -11,7 +11,11 @@ G(s) = 0.086/(s(s + 0.1029)) with the PD controller, the T100 power model
 the tracker's :meth:`~Tracker.step`, called every ``sample_dt`` (0.1 s; the
 compiled plant runs at Δt in between, the reference ramped linearly); with
 :class:`ThesisESC` the compiled ESC update runs at every Δt and the result
-equals ``ctdkit.esc.replay`` with ``mission='esc'``.
+equals ``ctdkit.esc.replay`` with ``mission='esc'``.  The other built-in
+trackers (the exact classes of :data:`ctdkit.trackers.kernels.KINDS`) run
+compiled in the same loop (:func:`ctdkit.trackers.kernels.run_tracker`, the
+same trajectories as their Python ``step``); any other tracker, a user's
+subclass included, has its Python ``step`` called from the loop here.
 
 Metrics (:class:`TrackMetrics`) use each tracker's own estimate of the depth
 of the maximum gradient (Ẑ_MAF for the thesis ESC, Ẑ for :class:`NewtonESC`,
@@ -224,7 +228,10 @@ def track(
         plant (:class:`ctdkit.esc.Plant`) runs at ``config.dt`` with the
         reference ramped linearly to the tracker's new reference.  The thesis
         ESC (:class:`ThesisESC`) runs its compiled update at every step
-        ``config.dt`` instead, exactly as :func:`ctdkit.esc.replay`.
+        ``config.dt`` instead, exactly as :func:`ctdkit.esc.replay`.  The
+        other built-in trackers run compiled (same numbers); at the end their
+        ``estimate`` and ``mode`` are the run's, but not the rest of their
+        state: call :meth:`~Tracker.reset` before stepping them by hand.
     time_scale : float, optional
         Replay a recorded T(z, t) this many times faster
         (:func:`ctdkit.esc.replay.scaled_field`; default: at most one day of
