@@ -7,7 +7,11 @@ gradient ``y = −(T2 − T1)/(Z2 − Z1)`` [°C/m] — that returns the next de
 reference [m] for the vehicle's position controller.  Every tracker in
 :mod:`ctdkit.trackers` (the thesis ESC, the improved ESC and the three yo-yo
 trackers of thesis §2.4) has this interface, so they all run in the same closed
-loop on the same sensor stream (:func:`ctdkit.trackers.track`).
+loop on the same sensor stream (:func:`ctdkit.trackers.track`).  The
+``step()`` methods of the built-in trackers are the reference of their compiled
+twins in :mod:`ctdkit.trackers.kernels`, which :func:`~ctdkit.trackers.track`
+runs (the tests hold both to the same trajectories); a subclass, or any other
+tracker, runs through its own Python ``step()``.
 
 The yo-yo trackers are built from three small parts defined here:
 
