@@ -64,6 +64,7 @@ TSSIZE = 40
 
 # Rows of the bin table: sums and counts of the yo-yo leg (0) and of the full profile (1).
 SUM0, CNT0, SUM1, CNT1 = range(4)
+YOYO_LEG, PROFILE_LEG = 0, 1  # ``leg`` of the bin functions: rows SUM0/CNT0 + 2·leg
 
 # Values of the MODE slot (profiled ESC and yo-yo trackers) and of NMODE (Newton ESC).
 M_PROFILE, M_TRANSIT, M_NEWTON, M_TRACK = range(4)
@@ -329,8 +330,8 @@ def ramp_arrived(s, p, z):  # noqa: ANN001, ANN201
 @jit
 def bins_clear(bins, s, leg):  # noqa: ANN001, ANN201
     """:meth:`LegBins.clear`."""
-    bins[2 * leg, :] = 0.0
-    bins[2 * leg + 1, :] = 0.0
+    bins[SUM0 + 2 * leg, :] = 0.0
+    bins[CNT0 + 2 * leg, :] = 0.0
     s[CUR0 + leg] = math.nan
 
 
@@ -350,10 +351,10 @@ def bins_add(bins, s, p, leg, z, y):  # noqa: ANN001, ANN201
         jc = int(cur - p[KMIN])
         done = True
         centre = (cur + 0.5) * p[BIN]
-        mean = bins[2 * leg, jc] / bins[2 * leg + 1, jc]
+        mean = bins[SUM0 + 2 * leg, jc] / bins[CNT0 + 2 * leg, jc]
     s[CUR0 + leg] = k
-    bins[2 * leg, j] += y
-    bins[2 * leg + 1, j] += 1.0
+    bins[SUM0 + 2 * leg, j] += y
+    bins[CNT0 + 2 * leg, j] += 1.0
     return done, centre, mean
 
 
@@ -367,9 +368,9 @@ def _argmax(bins, leg):  # noqa: ANN001, ANN202
     """Column of the largest bin mean of a leg (the first one; -1 when empty)."""
     best, gbest = -1, 0.0
     for j in range(bins.shape[1]):
-        c = bins[2 * leg + 1, j]
+        c = bins[CNT0 + 2 * leg, j]
         if c > 0.0:
-            g = bins[2 * leg, j] / c
+            g = bins[SUM0 + 2 * leg, j] / c
             if best < 0 or g > gbest:
                 best, gbest = j, g
     return best
@@ -379,7 +380,7 @@ def _argmax(bins, leg):  # noqa: ANN001, ANN202
 def _prev(bins, leg, j):  # noqa: ANN001, ANN202
     """Previous non-empty column before ``j`` (-1: none)."""
     i = j - 1
-    while i >= 0 and bins[2 * leg + 1, i] == 0.0:
+    while i >= 0 and bins[CNT0 + 2 * leg, i] == 0.0:
         i -= 1
     return i
 
@@ -388,14 +389,14 @@ def _prev(bins, leg, j):  # noqa: ANN001, ANN202
 def _next(bins, leg, j):  # noqa: ANN001, ANN202
     """Next non-empty column after ``j`` (-1: none)."""
     i = j + 1
-    while i < bins.shape[1] and bins[2 * leg + 1, i] == 0.0:
+    while i < bins.shape[1] and bins[CNT0 + 2 * leg, i] == 0.0:
         i += 1
     return i if i < bins.shape[1] else -1
 
 
 @jit
 def _mean_at(bins, leg, j):  # noqa: ANN001, ANN202
-    return bins[2 * leg, j] / bins[2 * leg + 1, j]
+    return bins[SUM0 + 2 * leg, j] / bins[CNT0 + 2 * leg, j]
 
 
 @jit
@@ -444,7 +445,7 @@ def leg_mean(bins, leg):  # noqa: ANN001, ANN201
     g = np.empty(bins.shape[1])
     n = 0
     for j in range(bins.shape[1]):
-        if bins[2 * leg + 1, j] > 0.0:
+        if bins[CNT0 + 2 * leg, j] > 0.0:
             g[n] = _mean_at(bins, leg, j)
             n += 1
     if n == 0:
@@ -459,7 +460,7 @@ def leg_mean(bins, leg):  # noqa: ANN001, ANN201
 def profile_start(s, p, bins, z, top, bottom):  # noqa: ANN001, ANN201
     """:meth:`FullProfile.start` (``top``/``bottom`` NaN: the limits)."""
     s[PFDONE] = 0.0
-    bins_clear(bins, s, 1)
+    bins_clear(bins, s, PROFILE_LEG)
     top = p[TOP] if math.isnan(top) else pmax(top, p[TOP])
     bottom = p[BOT] if math.isnan(bottom) else pmin(bottom, p[BOT])
     near_top = abs(z - top) <= abs(bottom - z)
@@ -474,7 +475,7 @@ def profile_start(s, p, bins, z, top, bottom):  # noqa: ANN001, ANN201
 def profile_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
     """:meth:`FullProfile.step`: the reference [m]; ``s[PFDONE]`` once complete."""
     if s[PFREC] != 0.0:
-        bins_add(bins, s, p, 1, z, y)
+        bins_add(bins, s, p, PROFILE_LEG, z, y)
         if ramp_arrived(s, p, z):
             s[PFDONE] = 1.0
             s[PFREC] = 0.0
@@ -578,7 +579,7 @@ def profiled_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
     if s[MODE] == M_PROFILE:
         ref = profile_step(s, p, bins, t, z, y)
         if s[PFDONE] != 0.0:
-            peak = leg_peak(bins, p, 1)[0]
+            peak = leg_peak(bins, p, PROFILE_LEG)[0]
             lo, hi = p[TOP] + p[A2_N], p[BOT] - p[A2_N]
             s[EST] = peak
             ramp_go(s, p, pmin(pmax(peak, lo), hi) if math.isfinite(peak) else (lo + hi) / 2)
@@ -641,14 +642,14 @@ def _begin(s, p, bins, kind, z, has_first):  # noqa: ANN001, ANN202
         _go(s, p, far, far == p[BOT])
     elif kind == PEAK:
         if has_first:
-            s[YTOP], s[YBOT] = _peak_bounds(s, p, bins, 1)
+            s[YTOP], s[YBOT] = _peak_bounds(s, p, bins, PROFILE_LEG)
         else:
             s[YTOP], s[YBOT] = p[TOP], p[BOT]
         _peak_next(s, p, z, _away_from(p, z) == p[BOT])
     else:  # BAND
-        mean = leg_mean(bins, 1)
+        mean = leg_mean(bins, PROFILE_LEG)
         s[MEAN] = mean
-        top, bottom = leg_layer(bins, p, 1, mean, p[BIN] / 2)
+        top, bottom = leg_layer(bins, p, PROFILE_LEG, mean, p[BIN] / 2)
         if not bottom - top >= p[MINBAND]:
             mid = (top + bottom) / 2 if math.isfinite(top) else (p[TOP] + p[BOT]) / 2
             top, bottom = mid - p[MINBAND] / 2, mid + p[MINBAND] / 2
@@ -661,7 +662,7 @@ def _begin(s, p, bins, kind, z, has_first):  # noqa: ANN001, ANN202
 @jit
 def _begin_from(s, p, bins, kind, z, has_first):  # noqa: ANN001, ANN202
     s[MODE] = M_TRACK
-    bins_clear(bins, s, 0)
+    bins_clear(bins, s, YOYO_LEG)
     _begin(s, p, bins, kind, z, has_first)
 
 
@@ -677,7 +678,7 @@ def _yoyo_track(s, p, bins, kind, t, z, y):  # noqa: ANN001, ANN202
     """``_track`` of the yo-yo tracker ``kind``."""
     down = s[DOWN] != 0.0
     if kind == THRESHOLD:
-        done, z_bin, g_bin = bins_add(bins, s, p, 0, z, y)
+        done, z_bin, g_bin = bins_add(bins, s, p, YOYO_LEG, z, y)
         if done:
             thr_exit = (p[THRBOT] if down else p[THRTOP]) * s[GCUR]
             if g_bin > p[THRTC] * s[GCUR]:
@@ -691,22 +692,22 @@ def _yoyo_track(s, p, bins, kind, t, z, y):  # noqa: ANN001, ANN202
         past_span = not math.isnan(s[EXIT]) and ((z - s[EXIT] if down else s[EXIT] - z) >= p[ZSPAN])
         if past_span or ramp_arrived(s, p, z):  # _turn
             if s[DETECTED] != 0.0:
-                s[EST] = leg_peak(bins, p, 0)[0]
-            bins_clear(bins, s, 0)
+                s[EST] = leg_peak(bins, p, YOYO_LEG)[0]
+            bins_clear(bins, s, YOYO_LEG)
             _go(s, p, p[TOP] if down else p[BOT], not down)
             s[DETECTED] = 0.0
             s[EXIT] = math.nan
         return
-    bins_add(bins, s, p, 0, z, y)
+    bins_add(bins, s, p, YOYO_LEG, z, y)
     if not ramp_arrived(s, p, z):
         return
     if kind == PEAK:
-        s[YTOP], s[YBOT] = _peak_bounds(s, p, bins, 0)
-        bins_clear(bins, s, 0)
+        s[YTOP], s[YBOT] = _peak_bounds(s, p, bins, YOYO_LEG)
+        bins_clear(bins, s, YOYO_LEG)
         _peak_next(s, p, z, not down)
         return
-    peak_z, peak_g = leg_peak(bins, p, 0)  # BAND
-    bins_clear(bins, s, 0)
+    peak_z, peak_g = leg_peak(bins, p, YOYO_LEG)  # BAND
+    bins_clear(bins, s, YOYO_LEG)
     if peak_g > s[MEAN]:
         s[EST] = peak_z
     if not peak_g > s[MEAN] or t - s[TPROFILE] >= p[REPROFILE]:
@@ -721,7 +722,7 @@ def _yoyo_step(s, p, bins, kind, t, z, y):  # noqa: ANN001, ANN202
     if s[MODE] == M_PROFILE:
         zref = profile_step(s, p, bins, t, z, y)
         if s[PFDONE] != 0.0:
-            peak_z, peak_g = leg_peak(bins, p, 1)
+            peak_z, peak_g = leg_peak(bins, p, PROFILE_LEG)
             s[EST] = peak_z
             if math.isnan(s[GCUR]):
                 s[GCUR] = peak_g if peak_g > 0 else math.inf
@@ -750,7 +751,7 @@ def tracker_reset(s, p, bins, t, z):  # noqa: ANN001, ANN201
     else:
         s[EST] = math.nan
         ramp_reset(s, p, t, z)
-        bins_clear(bins, s, 0)
+        bins_clear(bins, s, YOYO_LEG)
         s[GCUR] = p[GREF]
         if kind == BAND or math.isnan(p[GREF]):
             _start_profile(s, p, bins, t, z)
