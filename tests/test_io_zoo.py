@@ -303,18 +303,35 @@ READ = {
     ),
 }
 
+#: Moored records, temperature and time only (no depth or pressure channel): time series
+#: along ``time`` with a scalar nominal ``depth`` (NaN: neither file gives it).
+#: file -> (samples, {variable: (first, last)}, (first time, last time)), from the file's text.
+SERIES = {
+    # SBE56: timeJ 120.583333 … 121.013877 from '# start_time = Apr 30 2018' (day 1 = Jan 1)
+    "cnv/ecofoci_sbe56_timeJ.cnv": (
+        125,
+        {"temperature": (4.4944, 6.2053), "timeJ": (120.583333, 121.013877), "scan": (1, 125)},
+        (
+            np.datetime64("2018-01-01") + np.timedelta64(round(119.583333 * 86400e6), "us"),
+            np.datetime64("2018-01-01") + np.timedelta64(round(120.013877 * 86400e6), "us"),
+        ),
+    ),
+    # RBRsolo T: tstamp 1361880000000 … 1361922238000 ms since 1970
+    "rsk/oceissues562_sample.rsk": (
+        4225,
+        {"temperature": (16.484851354697582, 19.716570601776027)},
+        (np.datetime64(1361880000000, "ms"), np.datetime64(1361922238000, "ms")),
+    ),
+}
+
 #: Files without a temperature profile/series against depth or pressure: refused, by name.
 REFUSED = {
-    # SBE56 thermistor: temperature and time only
-    "cnv/ecofoci_sbe56_timeJ.cnv": "no depth or pressure channel",
     # Slocum segments whose science CTD logged nothing
     "slocum/01600001.ebd": "no sci_water_temp records in 01600001.ebd, 01600001.dbd",
     "slocum/01600001.dcd": "no sci_water_temp records in 01600001.ecd, 01600001.dcd",
     "slocum/01600001.dbd": "no sci_water_temp records in 01600001.ebd, 01600001.dbd",
     "slocum/01600001.ecd": "no sci_water_temp records in 01600001.ecd, 01600001.dcd",
     "slocum/maria-997-2022-164-7-17.sbd": "no sci_water_temp records",
-    # RBRsolo: temperature only
-    "rsk/oceissues562_sample.rsk": "needs a temperature and a depth or pressure channel",
 }
 
 #: Header repairs each file needs (a FileHeaderWarning each).
@@ -373,6 +390,26 @@ def test_zoo_reads_held_back(zoo, rel):
     _check_read(zoo, rel)
 
 
+@pytest.mark.parametrize("rel", list(SERIES))
+def test_zoo_time_series(zoo, rel, tmp_path):
+    n, values, (t0, t1) = SERIES[rel]
+    ds = ctdkit.read(zoo / rel)
+    assert ds["temperature"].dims == ("time",) and ds.sizes["time"] == n
+    for var, (first, last) in values.items():
+        v = ds[var].values
+        np.testing.assert_allclose([v[0], v[-1]], [first, last], rtol=1e-12)
+    # times to the microsecond (timeJ's 6 decimals resolve 0.0864 s)
+    got = ds["time"].values[[0, -1]].astype("datetime64[us]")
+    assert got.tolist() == [np.datetime64(t0, "us").item(), np.datetime64(t1, "us").item()]
+    assert ds["depth"].ndim == 0 and np.isnan(ds["depth"].item())
+    assert "unknown" in ds["depth"].attrs["comment"]
+    ds = ctdkit.read(zoo / rel, depth=47.0)
+    assert ds["depth"].item() == 47.0 and "depth=" in ds["depth"].attrs["comment"]
+    out = tmp_path / "series.nc"
+    ctdkit.write_netcdf(ds, out)
+    assert ctdkit.read(out).identical(ds)
+
+
 @pytest.mark.parametrize("rel", list(REFUSED))
 def test_zoo_refused_by_name(zoo, rel):
     with pytest.raises(FileFormatError, match=REFUSED[rel]) as err:
@@ -386,7 +423,7 @@ def test_zoo_table_covers_every_file(zoo):
         for p in zoo.rglob("*")
         if p.is_file() and p.suffix not in (".md", ".tsv", ".cac")
     }
-    assert on_disk == set(READ) | set(REFUSED)
+    assert on_disk == set(READ) | set(SERIES) | set(REFUSED)
 
 
 def test_slocum_pair_has_gps_and_cache_is_found_or_named(zoo, tmp_path):
@@ -479,7 +516,7 @@ def test_zoo_values_agree_with_each_peer_where_it_reads(zoo, peer):
     )
     fn = PEERS[peer]
     agreed = 0
-    for rel, (n, _) in READ.items():
+    for rel, (n, *_) in {**READ, **SERIES}.items():
         if not rel.endswith((".cnv", ".pcnv", ".ros")):
             continue
         if peer == "python-ctd" and not (zoo / rel).read_bytes().isascii():
@@ -492,7 +529,7 @@ def test_zoo_values_agree_with_each_peer_where_it_reads(zoo, peer):
         if cols is None or isinstance(cols, tuple):
             continue  # the peer refuses the file (ctdkit reads it: test_zoo_reads)
         ds = _read(zoo / rel, rel)
-        for var in ("temperature", "pressure", "depth"):
+        for var in ("temperature", "pressure", "depth", "timeJ", "timeS"):
             if var not in ds or "sbe_name" not in ds[var].attrs:
                 continue
             theirs = cols.get(ds[var].attrs["sbe_name"])
@@ -508,5 +545,5 @@ def test_zoo_values_agree_with_each_peer_where_it_reads(zoo, peer):
                 ours[~bad], theirs[~bad], rtol=1e-12, err_msg=f"{peer} {rel} {var}"
             )
         agreed += 1
-    expected = {"python-ctd": 17, "seabirdscientific": 14, "pycnv": 28}[peer]
+    expected = {"python-ctd": 17, "seabirdscientific": 14, "pycnv": 29}[peer]  # + the SBE 56
     assert agreed == expected

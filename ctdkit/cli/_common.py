@@ -24,6 +24,7 @@ __all__ = [
     "POSITIVE",
     "SEED",
     "add_common",
+    "add_depth",
     "add_input",
     "add_overwrite",
     "check_out",
@@ -162,6 +163,16 @@ def add_input(p: argparse.ArgumentParser, *, builtin: bool = True, required: boo
     add_format(p)
 
 
+def add_depth(p: argparse.ArgumentParser) -> None:
+    """Add ``--depth M``: the nominal depth of a moored record (``read``, ``convert``)."""
+    p.add_argument(
+        "--depth",
+        type=DEPTH,
+        metavar="M",
+        help="nominal depth [m] of a moored record (temperature against time, no depth channel)",
+    )
+
+
 def add_format(p: argparse.ArgumentParser) -> None:
     """Add ``--format`` (force a reader; FILE ``-`` is standard input)."""
     p.add_argument(
@@ -296,8 +307,13 @@ def check_replay(args: argparse.Namespace, config: Any) -> None:
         )
 
 
-def load_input(args: argparse.Namespace) -> xr.Dataset:
-    """Read FILE (or the built-in ``--profile``) as a profile Dataset."""
+def load_input(args: argparse.Namespace, *, series: bool = False) -> xr.Dataset:
+    """Read FILE (or the built-in ``--profile``) as a profile Dataset.
+
+    A moored time series (dimension ``time``: temperature at one depth) is
+    refused in one line unless ``series`` (``read``, ``convert``); ``--depth``
+    sets its nominal depth.
+    """
     profile = getattr(args, "profile", None)
     if profile and args.file:
         raise ValueError("give FILE or --profile NAME, not both")
@@ -316,7 +332,14 @@ def load_input(args: argparse.Namespace) -> xr.Dataset:
             format=getattr(args, "format", None),
             cache=getattr(args, "cache", None),
             time_units=getattr(args, "time_units", None),
+            depth=getattr(args, "depth", None),
         )
+        if not series and ds["temperature"].dims == ("time",):
+            raise ValueError(
+                f"{args.file}: a time series (temperature against time at one depth, no depth "
+                f"or pressure channel), not a profile: 'ctdkit {args.command}' needs temperature "
+                "against depth; 'ctdkit read' and 'ctdkit convert' read it"
+            )
     else:
         raise ValueError("no input: give FILE or --profile NAME")
     if args.cast is not None:

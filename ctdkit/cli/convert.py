@@ -7,6 +7,7 @@ from typing import Any
 
 from ctdkit.cli._common import (
     add_common,
+    add_depth,
     add_input,
     add_overwrite,
     check_out,
@@ -23,6 +24,7 @@ def register(sub: Any) -> None:
         description="Read FILE and write it as CF netCDF to OUT.",
     )
     add_input(p, builtin=False)
+    add_depth(p)
     p.add_argument(
         "out", metavar="OUT.nc", help="netCDF file to write ('-': netCDF bytes to standard output)"
     )
@@ -37,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.out != "-":
         check_out(args)
-    ds = load_input(args)
+    ds = load_input(args, series=True)
     if args.out == "-":
         return _to_stdout(ds)
     write_netcdf(ds, args.out, overwrite=args.overwrite, inputs=[args.file])

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from ctdkit.cli._common import add_common, add_input, emit_json, load_input
+from ctdkit.cli._common import add_common, add_depth, add_input, emit_json, load_input
 
 
 def register(sub: Any) -> None:
@@ -19,6 +19,7 @@ def register(sub: Any) -> None:
         description="Read FILE (or a built-in --profile) and print a summary.",
     )
     add_input(p)
+    add_depth(p)
     add_common(p)
     p.set_defaults(func=run)
 
@@ -48,7 +49,7 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit read``."""
-    ds = load_input(args)
+    ds = load_input(args, series=True)
     info = summary(ds)
     if args.json:
         emit_json(info)

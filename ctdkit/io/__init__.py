@@ -20,6 +20,7 @@ import xarray as xr
 from ctdkit._validation import check_choice
 from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, check_text, open_bytes
+from ctdkit.io._finish import TIME_DIM, is_time_series, set_nominal_depth
 from ctdkit.io.bottle import parse_btl, read_btl
 from ctdkit.io.ios import parse_ios, read_ios
 from ctdkit.io.netcdf import read_netcdf, write_netcdf
@@ -30,7 +31,9 @@ from ctdkit.io.text import parse_castaway, parse_csv, read_castaway, read_csv, r
 
 __all__ = [
     "FORMATS",
+    "TIME_DIM",
     "detect_format",
+    "is_time_series",
     "read",
     "read_stdin",
     "read_btl",
@@ -107,6 +110,7 @@ def read(
     format: Format | None = None,
     cache: PathLike | None = None,
     time_units: str | None = None,
+    depth: float | None = None,
 ) -> xr.Dataset:
     r"""Read any cast file ctdkit supports into the ctdkit data model.
 
@@ -130,12 +134,18 @@ def read(
     time_units : str, optional
         CSV only: unit of a numeric time column (``'unix'``, ``'datenum'``,
         ``'days since 2020-01-01'`` … see :func:`ctdkit.io.columns.numeric_time`).
+    depth : float, optional
+        Nominal depth [m, positive down] of a moored record (a time series):
+        overrides the header's; a ``ValueError`` for a profile.
 
     Returns
     -------
     xarray.Dataset
         A raw cast (dim ``sample``), a stack ``(cast, sample)`` (Argo) or
-        ``(cast, depth)`` (``.wtr``); see the user guide for each format.
+        ``(cast, depth)`` (``.wtr``); a record with temperature but no depth
+        or pressure (SBE 56, RBRsolo T) is a time series (dim ``time``, scalar
+        ``depth`` coordinate, NaN when the file does not give it); see the user
+        guide for each format.
 
     Raises
     ------
@@ -154,6 +164,20 @@ def read(
     >>> ds["temperature"].values.tolist(), ds["depth"].values.tolist()
     ([20.5, 20.1, 18.0], [0.0, 1.0, 2.0])
     """
+    ds = _read(path, variables, latitude, format, cache, time_units)
+    if depth is not None:
+        set_nominal_depth(ds, depth, "given by the caller (depth=)")
+    return ds
+
+
+def _read(
+    path: PathLike,
+    variables: Mapping[str, str] | None,
+    latitude: float | None,
+    format: Format | None,
+    cache: PathLike | None,
+    time_units: str | None,
+) -> xr.Dataset:
     if format is not None:
         check_choice(format, "format", FORMATS)
     raw, name = open_bytes(path)
@@ -196,6 +220,7 @@ def read_stdin(
     format: Format | None = None,
     cache: PathLike | None = None,
     time_units: str | None = None,
+    depth: float | None = None,
 ) -> xr.Dataset:
     """Read a cast file from standard input (the CLI's FILE ``-``); see :func:`read`.
 
@@ -221,6 +246,7 @@ def read_stdin(
                 format=format,
                 cache=cache,
                 time_units=time_units,
+                depth=depth,
             )
         except FileFormatError as exc:  # name standard input, not the spool file
             raise FileFormatError(str(exc).replace(str(spool), str(path))) from None

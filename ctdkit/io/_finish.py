@@ -1,18 +1,32 @@
-"""Turn parsed columns into a ctdkit raw cast (one code path for every loader)."""
+"""Turn parsed columns into a ctdkit raw cast or time series (one code path for every loader)."""
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
+from ctdkit.exceptions import FileFormatError, ProfileSchemaError
 from ctdkit.io._common import PathLike
 from ctdkit.profile import add_history, make_profile, validate_profile
 from ctdkit.variables import SAMPLE_DIM
 
-__all__ = ["finish_cast", "DEPTH_QC_ATTRS"]
+__all__ = [
+    "DEPTH_QC_ATTRS",
+    "TIME_DIM",
+    "check_dataset",
+    "finish_cast",
+    "finish_series",
+    "is_time_series",
+    "nominal_depth",
+    "set_nominal_depth",
+]
+
+#: Dimension of a moored time series (one instrument at one nominal depth).
+TIME_DIM = "time"
 
 #: Attributes of the ``depth_qc`` flag variable (Argo flag scale).
 DEPTH_QC_ATTRS = {
@@ -68,3 +82,172 @@ def finish_cast(
     if history:
         ds = add_history(ds, *history)
     return validate_profile(ds)
+
+
+#: Header keys (sanitized, lower case) that give the depth of a moored instrument [m].
+#: Water depth (``bottom_depth``, ``sounding_depth``, ``water_depth``) is not one.
+_NOMINAL_DEPTH_KEY = re.compile(r"(instrument_|nominal_|deployment_|sensor_|mooring_)?depth(_m)?")
+_METRES = re.compile(r"\s*([-+]?\d+(?:\.\d*)?)\s*(?:m|meters?|metres?)?\s*", re.IGNORECASE)
+
+
+def nominal_depth(attrs: Mapping[str, Any]) -> tuple[float, str] | None:
+    """Instrument depth [m] from header key/values, with the key it came from; None if none.
+
+    Keys are the sanitized, lower-case header keys of the loaders
+    (``'** Depth (m): 59'`` -> ``depth_m``; ``instrument_depth``,
+    ``nominal_depth``, ``deployment_depth``…); the value must be a number,
+    optionally followed by ``m``.  Water depth (bottom, sounding) is never
+    taken.
+
+    Examples
+    --------
+    >>> nominal_depth({"bottom_depth": "5116", "instrument_depth": "47 m"})
+    (47.0, 'instrument_depth')
+    >>> nominal_depth({"sounding_depth_m": "0062"}) is None
+    True
+    """
+    for key, value in attrs.items():
+        if _NOMINAL_DEPTH_KEY.fullmatch(str(key)):
+            m = _METRES.fullmatch(str(value))
+            if m:
+                return float(m.group(1)), str(key)
+    return None
+
+
+def _depth_attrs(source: str | None) -> dict[str, Any]:
+    attrs: dict[str, Any] = {
+        "standard_name": "depth",
+        "long_name": "Nominal depth of the instrument",
+        "units": "m",
+        "positive": "down",
+    }
+    if source is None:
+        attrs["comment"] = (
+            "unknown: the file does not give the instrument depth "
+            "(set it with ctdkit.read(..., depth=M) or --depth M)"
+        )
+    else:
+        attrs["comment"] = source
+    return attrs
+
+
+def set_nominal_depth(ds: xr.Dataset, depth: float, source: str) -> xr.Dataset:
+    """Set the nominal depth [m] of time series ``ds`` (in place; returned), with its source.
+
+    Raises
+    ------
+    ValueError
+        ``ds`` is a profile (its depth is measured), or ``depth`` is not a finite number.
+    """
+    if not is_time_series(ds):
+        raise ValueError(
+            f"{ds.attrs.get('source_file', 'dataset')}: depth={depth!r}: this is a profile "
+            "with its own depth; depth= sets the nominal depth of a moored time series "
+            f"(dimension '{TIME_DIM}')"
+        )
+    try:
+        value = float(depth)
+    except (TypeError, ValueError):
+        raise TypeError(f"depth must be a number [m, positive down]; found {depth!r}") from None
+    if not np.isfinite(value):
+        raise ValueError(f"depth must be a finite number [m, positive down]; found {depth!r}")
+    ds.coords["depth"] = ((), value, _depth_attrs(source))
+    return ds
+
+
+def is_time_series(ds: xr.Dataset) -> bool:
+    """True when ``ds`` is a moored time series: ``temperature`` along ``time`` only."""
+    return "temperature" in ds.variables and ds["temperature"].dims == (TIME_DIM,)
+
+
+def check_dataset(ds: xr.Dataset) -> xr.Dataset:
+    """:func:`ctdkit.validate_profile` for a profile; the time-series checks for a series.
+
+    A time series has ``temperature`` and a ``datetime64`` coordinate along
+    ``time`` and a scalar ``depth`` coordinate.
+
+    Raises
+    ------
+    ProfileSchemaError
+        A time series without its time coordinate or with a non-scalar depth.
+    """
+    if not is_time_series(ds):
+        return validate_profile(ds)
+    time = ds.variables.get(TIME_DIM)
+    if time is None or not np.issubdtype(time.dtype, np.datetime64):
+        raise ProfileSchemaError(
+            f"time series needs a datetime64 coordinate '{TIME_DIM}'; found "
+            f"{None if time is None else time.dtype}"
+        )
+    depth = ds.variables.get("depth")
+    if depth is None or depth.ndim != 0:
+        raise ProfileSchemaError(
+            "time series needs a scalar 'depth' coordinate (the nominal depth [m], NaN when "
+            f"unknown); found {None if depth is None else depth.dims}"
+        )
+    return ds
+
+
+def finish_series(
+    core: Mapping[str, np.ndarray],
+    *,
+    time: np.ndarray | None,
+    path: PathLike,
+    extra: Mapping[str, np.ndarray] | None = None,
+    var_attrs: Mapping[str, Mapping[str, Any]] | None = None,
+    header: Mapping[str, Any] | None = None,
+    latitude: float | None = None,
+    longitude: float | None = None,
+    start_time: Any = None,
+    instrument: str | None = None,
+    attrs: Mapping[str, Any] | None = None,
+    history: Sequence[str] = (),
+) -> xr.Dataset:
+    """Build a moored time series: temperature against ``time`` at one nominal depth.
+
+    The class of files with a temperature but no depth or pressure channel
+    (SBE 56, RBRsolo T loggers, temperature-only CSV logs).  ``time`` is the
+    dimension and a coordinate; ``depth`` is a scalar coordinate [m], from
+    the header (:func:`nominal_depth` of ``header``) when it gives one, else
+    NaN with a comment saying it is unknown.
+
+    Raises
+    ------
+    FileFormatError
+        No time for the samples (a record without depth needs its times),
+        naming the file.
+    """
+    columns = [*core, *(extra or {})]
+    if time is None or np.isnat(time).all():
+        raise FileFormatError(
+            f"{path}: no depth or pressure channel, and no sample times for a time series; "
+            f"channels found: {columns} (map one with variables={{'depth': COLUMN}} or "
+            "--var depth=COLUMN)"
+        )
+    found = nominal_depth(header or {})
+    value = np.nan if found is None else found[0]
+    source = None if found is None else f"from the header ({found[1]!r})"
+    n = len(time)
+    ds = make_profile(
+        **dict(core),
+        depth=np.zeros(n),
+        time=time,
+        latitude=latitude,
+        longitude=longitude,
+        start_time=start_time,
+        instrument=instrument,
+        source_file=str(path),
+        extra=dict(extra or {}),
+        attrs={k: v for k, v in (attrs or {}).items() if v is not None},
+        validate=False,
+    )
+    ds = ds.drop_vars("depth").swap_dims({SAMPLE_DIM: TIME_DIM}).set_coords(TIME_DIM)
+    variables = ds.variables
+    for name, a in (var_attrs or {}).items():
+        if name in variables:
+            variables[name].attrs = {**variables[name].attrs, **a}
+    ds.coords["depth"] = ((), value, _depth_attrs(source))
+    note = f"time series: no depth or pressure channel, {n} samples along '{TIME_DIM}'; " + (
+        f"nominal depth {value:g} m {source}" if found else "nominal depth unknown (NaN)"
+    )
+    return check_dataset(add_history(ds, *history, note))

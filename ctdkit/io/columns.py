@@ -20,7 +20,7 @@ from ctdkit.io._common import (
     sanitize_name,
     unique_name,
 )
-from ctdkit.io._finish import finish_cast
+from ctdkit.io._finish import finish_cast, finish_series
 from ctdkit.limits import check_limit
 
 __all__ = [
@@ -170,11 +170,6 @@ def columns_to_cast(
             f"{path}: no temperature column; columns found: {columns} "
             "(map one with variables={'temperature': COLUMN} or --var temperature=COLUMN)"
         )
-    if "depth" not in mapping and "pressure" not in mapping:
-        raise FileFormatError(
-            f"{path}: no depth or pressure column; columns found: {columns} "
-            "(map one with variables={'depth': COLUMN} or --var depth=COLUMN)"
-        )
     meta = dict(attrs or {})
     history = [f"{reader}: {len(np.asarray(table[mapping['temperature']]))} samples"]
     history += [f"{k} <- column {v!r}" for k, v in mapping.items()]
@@ -280,7 +275,9 @@ def columns_to_cast(
             a.pop(key, None)  # canonical CF attributes come from the data model
     if time is not None:
         extra_attrs.setdefault("time", {"source_name": mapping["time"]})
-    return finish_cast(
+    profile = "depth" in mapping or "pressure" in mapping  # else a logger: a time series
+    build = finish_cast if profile else finish_series
+    return build(
         core,
         extra=extra,
         var_attrs={**attrs_core, **extra_attrs},
@@ -289,9 +286,9 @@ def columns_to_cast(
         longitude=lon,
         start_time=_first_time(time),
         instrument=instrument,
-        source_file=path,
         attrs=meta,
         history=history,
+        **({"source_file": path} if profile else {"path": path, "header": meta}),
     )
 
 

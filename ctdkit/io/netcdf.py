@@ -24,6 +24,7 @@ from ctdkit.exceptions import (
     UnsafeFileError,
 )
 from ctdkit.io._common import PathLike, open_bytes
+from ctdkit.io._finish import check_dataset
 from ctdkit.io.columns import columns_to_cast
 from ctdkit.limits import check_limit, inflation_cap
 from ctdkit.profile import ASSUMED_LATITUDE, add_history, pressure_to_depth, validate_profile
@@ -274,7 +275,8 @@ def write_netcdf(
     Parameters
     ----------
     ds : xarray.Dataset
-        A profile Dataset (checked with :func:`ctdkit.validate_profile`).
+        A profile Dataset (checked with :func:`ctdkit.validate_profile`), or a
+        moored time series (dimension ``time``, scalar ``depth``).
     path : str or path-like
         Output file, written to a temporary file in its folder and renamed into
         place (:func:`ctdkit._files.write_atomic`): a failure leaves the old
@@ -304,7 +306,7 @@ def write_netcdf(
     >>> read_netcdf(out).identical(ds)
     True
     """
-    validate_profile(ds)
+    check_dataset(ds)
     out = ds.copy(deep=False)
     encoded: dict[str, str] = {}
 
@@ -414,7 +416,8 @@ def cf_encode(out: xr.Dataset, encoded: dict[str, str]) -> None:
     name); latitude/longitude get their standard names; int64 is written as
     int32 (CF-1.8 has no 64-bit integers) when the values fit, else float64,
     and restored on reading; times are float64 nanoseconds (exact for spans up
-    to 104 days; seconds beyond) since their first whole second.  Missing
+    to 104 days; seconds beyond) since their first whole second, without a fill
+    value when they are a coordinate (a time series' ``time``).  Missing
     global ``title``/``source``/``references``/``Conventions`` are filled.
     Everything added is listed in ``ctdkit_encoded_attrs`` /
     ``ctdkit_cf_added`` so that :func:`read_netcdf`
@@ -465,6 +468,8 @@ def cf_encode(out: xr.Dataset, encoded: dict[str, str]) -> None:
             # integer ns offsets below 2**53 (104 days) are exact in float64
             step = "nanoseconds" if span < 2**53 else "seconds"
             var.encoding.update(units=f"{step} since {epoch}", dtype="float64", calendar="standard")
+            if name in var.dims and good.size == var.size:  # CF: no fill on a coordinate
+                var.encoding["_FillValue"] = None
         var.attrs = attrs
     defaults = {
         "title": f"{out.attrs.get('instrument', 'CTD')} cast"

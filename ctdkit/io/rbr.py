@@ -10,7 +10,7 @@ import xarray as xr
 
 from ctdkit.exceptions import FileFormatError
 from ctdkit.io._common import PathLike, sanitize_name, unique_name
-from ctdkit.io._finish import finish_cast
+from ctdkit.io._finish import finish_cast, finish_series
 from ctdkit.io.columns import unit_factor
 
 __all__ = ["read_rsk"]
@@ -44,13 +44,15 @@ def read_rsk(path: PathLike, *, latitude: float | None = None) -> xr.Dataset:
         *sea* pressure [dbar]; the absolute pressure is ``pressure_absolute``),
         ``depth``, ``conductivity`` (mS/cm × 0.1 -> S/m), ``salinity``, every
         other channel under its sanitized long name (units in ``units``), and
-        ``time`` from ``tstamp`` (ms since 1970, UTC).
+        ``time`` from ``tstamp`` (ms since 1970, UTC).  A logger without depth
+        or pressure (an RBRsolo T) is a time series along ``time`` with a
+        scalar nominal ``depth`` (NaN: the file does not give it).
 
     Raises
     ------
     FileFormatError
-        Not an RBR database (no ``channels``/``data`` tables), no temperature,
-        or no depth/pressure channel (an RBRsolo T logger), naming the file.
+        Not an RBR database (no ``channels``/``data`` tables) or no
+        temperature, naming the file.
 
     Notes
     -----
@@ -96,13 +98,12 @@ def read_rsk(path: PathLike, *, latitude: float | None = None) -> xr.Dataset:
             var_attrs[name] = {"long_name": str(long), "units": str(units or "")}
         var_attrs.setdefault(name, {})["rbr_name"] = str(short)
     found = [str(c[2]) for c in channels]
-    if "temperature" not in core or not {"depth", "pressure"} & set(core):
-        raise FileFormatError(
-            f"{p}: an .rsk needs a temperature and a depth or pressure channel; "
-            f"channels found: {found}"
-        )
+    if "temperature" not in core:
+        raise FileFormatError(f"{p}: an .rsk needs a temperature channel; channels found: {found}")
     time = (rows[:, 0].astype(np.int64) * 1_000_000).astype("datetime64[ns]")
-    return finish_cast(
+    profile = bool({"depth", "pressure"} & set(core))  # else a T logger: a time series
+    build = finish_cast if profile else finish_series
+    return build(
         core,
         extra=extra,
         var_attrs=var_attrs,
@@ -110,7 +111,7 @@ def read_rsk(path: PathLike, *, latitude: float | None = None) -> xr.Dataset:
         latitude=latitude,
         start_time=time[0],
         instrument=f"RBR {inst[1]} {inst[0]}" if inst else "RBR",
-        source_file=p,
         attrs={"start_time_source": "first tstamp (UTC)"},
         history=history,
+        **({"source_file": p} if profile else {"path": p}),
     )

@@ -21,7 +21,7 @@ from ctdkit.io._common import (
     sanitize_name,
     unique_name,
 )
-from ctdkit.io._finish import finish_cast
+from ctdkit.io._finish import finish_cast, finish_series
 from ctdkit.io.positions import parse_lat_lon
 
 __all__ = [
@@ -79,6 +79,7 @@ class Channel:
 _NAME_RE = re.compile(r"^#\s*name\s+(\d+)\s*=\s*([^:]*?)\s*(?::\s*(.*))?$")
 # Fathom (Sea-Bird's newer software) lists its columns as XML in '#' lines instead.
 _XML_RE = re.compile(r"<(Column|Name|Units|Type|BadFlag)\b([^>]*)>([^<]*)")
+_DEVICE_RE = re.compile(r"DeviceType='([^']+)'(?:\s+SerialNumber='([^']*)')?")
 #: Bad-flag value SeaSoft and Fathom write when the header does not say (-9.990e-29).
 DEFAULT_BAD_FLAG = -9.990e-29
 
@@ -210,6 +211,7 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
     xml_column: dict[str, str] = {}
     nquan: int | None = None
     nmea_time = system_time = upload_time = None
+    device: re.Match[str] | None = None
     header_label = ""
     for i, raw in enumerate(lines):
         line = raw.rstrip("\r\n")
@@ -301,6 +303,8 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
                 upload_time = _parse_time(_value(body))
             elif body.startswith("Sea-Bird") and "instrument" not in h.attrs:
                 h.attrs["instrument"] = " ".join(body.replace("Data File:", "").split())
+            elif device is None and "DeviceType='" in body:  # SeatermV2 XML (SBE 56 …)
+                device = _DEVICE_RE.search(body)
     else:
         raise FileFormatError(
             f"{path}: truncated header: no '*END*' line found in {len(lines)} lines; "
@@ -314,6 +318,8 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
                 h.latitude = parse_lat_lon(body, "N", "S")
             elif h.longitude is None and re.fullmatch(r"\d{1,3}\s+\d{1,2}(\.\d+)?\s*[EW]", body):
                 h.longitude = parse_lat_lon(body, "E", "W")
+    if device is not None and "instrument" not in h.attrs:  # no '* Sea-Bird …' line
+        h.attrs["instrument"] = f"Sea-Bird {device.group(1)} {device.group(2)}".strip()
     if not h.channels and xml_channels:
         h.channels = xml_channels
         h.attrs["channels_from"] = "Fathom <Columns> header (no '# name' lines)"
@@ -591,11 +597,6 @@ def _to_cast(
             f"{path}: no temperature channel; channels found: {names_all} "
             "(map one with variables={'temperature': COLUMN} or --var temperature=COLUMN)"
         )
-    if "depth" not in data and "pressure" not in data:
-        raise FileFormatError(
-            f"{path}: no depth or pressure channel; channels found: {names_all} "
-            "(map one with variables={'depth': COLUMN})"
-        )
     if "time" in data:
         tcol = data.pop("time")
         tchan = next(c for c in channels if assigned.get(c.column) == "time")
@@ -617,7 +618,8 @@ def _to_cast(
     if h.start_time_source:
         attrs["start_time_source"] = h.start_time_source
     canon = ("temperature", "depth", "pressure", "conductivity", "salinity")
-    ds = finish_cast(
+    build = finish_cast if {"depth", "pressure"} & set(data) else finish_series
+    ds = build(
         {k: data.pop(k) for k in canon if k in data},
         extra=data,
         var_attrs=var_attrs,
@@ -626,9 +628,9 @@ def _to_cast(
         longitude=h.longitude,
         start_time=h.start_time if h.start_time_utc else None,
         instrument=h.attrs.get("instrument", "Sea-Bird CTD"),
-        source_file=path,
         attrs=attrs,
         history=[f"read_cnv: {len(table)} scans, {len(channels)} channels", *history],
+        **({"source_file": path} if build is finish_cast else {"path": path, "header": h.attrs}),
     )
     if h.start_time is not None and not h.start_time_utc:
         ds.attrs["start_time"] = local_time_text(h.start_time)
