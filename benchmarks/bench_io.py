@@ -17,6 +17,7 @@ import contextlib
 import io
 import locale
 import logging
+import os
 import statistics
 import sys
 import time
@@ -84,7 +85,9 @@ def main() -> None:
     args = ap.parse_args()
     logging.disable(logging.CRITICAL)
     warnings.simplefilter("ignore")
+    load = os.getloadavg()
     files = sorted(p for p in args.zoo.rglob("*") if p.suffix.lower() in (".cnv", ".pcnv", ".ros"))
+    margin = {p: (float("inf"), "") for p in PEERS}  # peer -> (smallest peer/ctdkit, file)
     wins = {p: [0, 0] for p in PEERS}  # peer -> [files it reads, files where ctdkit is faster]
     total = {p: [0.0, 0.0] for p in PEERS}  # peer -> [ctdkit s, peer s] on files it reads
     print(f"{'file':58s} {'ctdkit':>8s} " + " ".join(f"{p:>18s}" for p in PEERS))
@@ -110,17 +113,21 @@ def main() -> None:
                 cells.append(f"{t * 1e3:7.1f}ms (ours ✗)")
                 continue
             wins[name][1] += t_ours < t
+            margin[name] = min(margin[name], (t / t_ours, path.name))
             total[name][0] += t_ours
             total[name][1] += t
             cells.append(f"{t * 1e3:7.1f}ms {t / t_ours:5.1f}×")
         print(f"{str(path.relative_to(args.zoo)):58s} {ours:>8s} " + " ".join(cells))
     print()
+    after = os.getloadavg()[0]
+    print(f"load average before: {load[0]:.2f}, after: {after:.2f} ({os.cpu_count()} cores)")
     for name, (n, faster) in wins.items():
         ours, theirs = total[name]
         ratio = theirs / ours if ours else float("nan")
         print(
             f"{name:18s} reads {n:2d} files; ctdkit faster on {faster}/{n}; "
-            f"total {theirs:.3f} s vs ctdkit {ours:.3f} s ({ratio:.1f}×)"
+            f"total {theirs:.3f} s vs ctdkit {ours:.3f} s ({ratio:.1f}×); "
+            f"smallest margin {margin[name][0]:.2f}× ({margin[name][1]})"
         )
 
 

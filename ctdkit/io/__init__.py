@@ -54,6 +54,9 @@ Format = Literal["cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocu
 FORMATS = ("cnv", "netcdf", "csv", "wtr", "edf", "castaway", "btl", "slocum", "rsk", "ios")
 
 
+_BTL_HEADER = re.compile(r"^\s*Bottle\s+Date\b", flags=re.MULTILINE)
+
+
 def detect_format(path: PathLike) -> str:
     """Format of ``path`` from its content (magic bytes, header), then its extension.
 
@@ -87,7 +90,7 @@ def _detect(raw: bytes, name: str, path: PathLike) -> str:
     first = next((line for line in head.splitlines() if line.strip()), "")
     if "*IOS HEADER VERSION" in head[:2000]:
         return "ios"
-    if ext == "btl" or re.search(r"^\s*Bottle\s+Date\b", head, flags=re.MULTILINE):
+    if ext == "btl" or ("Bottle" in head and _BTL_HEADER.search(head)):
         return "btl"
     if "# name 0 =" in head or "*END*" in head or first.startswith(("* Sea-Bird", "*END*")):
         return "cnv"
@@ -196,7 +199,8 @@ def _read(
         return read_wtr(path)
     if fmt == "edf":
         return read_edf(path)
-    check_text(raw, path)
+    if format is not None:  # else _detect checked it
+        check_text(raw, path)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:

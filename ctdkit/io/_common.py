@@ -118,6 +118,10 @@ def read_text(path: PathLike) -> tuple[str, str]:
     return text, name
 
 
+#: Control bytes that do not occur in text (all below 32 but tab, newline, form feed, CR).
+_CONTROLS = bytes(b for b in range(32) if b not in (9, 10, 12, 13))
+
+
 def check_text(raw: bytes, path: PathLike) -> None:
     """Raise :class:`FileFormatError` for a zero-byte, blank or binary file."""
     if not raw:
@@ -125,11 +129,14 @@ def check_text(raw: bytes, path: PathLike) -> None:
     if not raw.strip():
         raise FileFormatError(f"{path}: file holds only whitespace; expected a cast file")
     head = raw[:4096]
-    controls = sum(1 for b in head if b < 32 and b not in (9, 10, 12, 13))
+    controls = len(head) - len(head.translate(None, _CONTROLS))  # counted in C
     if b"\x00" in head or controls > 0.05 * len(head):
         raise FileFormatError(
             f"{path}: binary content (not text); expected a text cast file or netCDF"
         )
+
+
+_SAFE_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*(?<!_)")
 
 
 def sanitize_name(name: str) -> str:
@@ -140,6 +147,8 @@ def sanitize_name(name: str) -> str:
     >>> sanitize_name("sigma-é00"), sanitize_name("c0S/m"), sanitize_name("1st")
     ('sigma_e00', 'c0S_m', 'v_1st')
     """
+    if _SAFE_NAME.fullmatch(name):  # most names already are (t090C, scan, sal00)
+        return name
     ascii_ = unicodedata.normalize("NFKD", name).encode("ascii", "ignore").decode("ascii")
     out = re.sub(r"[^A-Za-z0-9_]+", "_", ascii_).strip("_") or "var"
     return out if out[0].isalpha() else f"v_{out}"

@@ -12,7 +12,7 @@ import xarray as xr
 from ctdkit.exceptions import FileFormatError, ProfileSchemaError
 from ctdkit.io._common import PathLike
 from ctdkit.profile import add_history, make_profile, validate_profile
-from ctdkit.variables import SAMPLE_DIM
+from ctdkit.variables import SAMPLE_DIM, cf_attrs
 
 __all__ = [
     "DEPTH_QC_ATTRS",
@@ -56,23 +56,18 @@ def finish_cast(
     Samples with finite temperature but NaN depth (on deck, before a fix) are
     kept; they get ``depth_qc = 9``, which :func:`ctdkit.validate_profile` honours.
     """
-    extra = dict(extra or {})
-    ds = make_profile(
-        **{k: v for k, v in core.items()},
+    ds = _build(
+        core,
         time=time,
+        extra=extra,
+        var_attrs=var_attrs,
         latitude=latitude,
         longitude=longitude,
         start_time=start_time,
         instrument=instrument,
-        source_file=str(source_file) if source_file is not None else None,
-        extra=extra,
-        attrs={k: v for k, v in (attrs or {}).items() if v is not None},
-        validate=False,
+        source_file=source_file,
+        attrs=attrs,
     )
-    variables = ds.variables  # Variables, not ds[name]: a DataArray per name is O(n_vars)
-    for name, a in (var_attrs or {}).items():
-        if name in variables:
-            variables[name].attrs = {**variables[name].attrs, **a}
     depth = ds["depth"].values
     missing = ~np.isfinite(depth)
     if missing.any():
@@ -82,6 +77,46 @@ def finish_cast(
     if history:
         ds = add_history(ds, *history)
     return validate_profile(ds)
+
+
+def _build(
+    core: Mapping[str, np.ndarray],
+    *,
+    time: np.ndarray | None,
+    extra: Mapping[str, np.ndarray] | None,
+    var_attrs: Mapping[str, Mapping[str, Any]] | None,
+    source_file: PathLike | None,
+    attrs: Mapping[str, Any] | None,
+    **meta: Any,
+) -> xr.Dataset:
+    """:func:`ctdkit.make_profile` (unvalidated), then the loader's variable attributes.
+
+    Times already ``datetime64[ns]`` (every loader's) go in as a variable
+    with the data model's attributes: :func:`pandas.to_datetime` would only
+    copy them (0.5 ms, a third of the fixed cost of a small file).
+    """
+    extra = dict(extra or {})
+    if isinstance(time, np.ndarray) and time.dtype == np.dtype("datetime64[ns]"):
+        extra = {"time": time, **extra}  # the place make_profile gives it
+        var_attrs = {
+            **(var_attrs or {}),
+            "time": {**cf_attrs("time"), **(var_attrs or {}).get("time", {})},
+        }
+        time = None
+    ds = make_profile(
+        **dict(core),
+        time=time,
+        source_file=str(source_file) if source_file is not None else None,
+        extra=extra,
+        attrs={k: v for k, v in (attrs or {}).items() if v is not None},
+        validate=False,
+        **meta,
+    )
+    variables = ds.variables  # Variables, not ds[name]: a DataArray per name is O(n_vars)
+    for name, a in (var_attrs or {}).items():
+        if name in variables:
+            variables[name].attrs = {**variables[name].attrs, **a}
+    return ds
 
 
 #: Header keys (sanitized, lower case) that give the depth of a moored instrument [m].
@@ -228,26 +263,23 @@ def finish_series(
     value = np.nan if found is None else found[0]
     source = None if found is None else f"from the header ({found[1]!r})"
     n = len(time)
-    ds = make_profile(
-        **dict(core),
+    ds = _build(
+        core,
         depth=np.zeros(n),
         time=time,
+        extra=extra,
+        var_attrs=var_attrs,
         latitude=latitude,
         longitude=longitude,
         start_time=start_time,
         instrument=instrument,
-        source_file=str(path),
-        extra=dict(extra or {}),
-        attrs={k: v for k, v in (attrs or {}).items() if v is not None},
-        validate=False,
+        source_file=path,
+        attrs=attrs,
     )
     ds = ds.drop_vars("depth").swap_dims({SAMPLE_DIM: TIME_DIM}).set_coords(TIME_DIM)
-    variables = ds.variables
-    for name, a in (var_attrs or {}).items():
-        if name in variables:
-            variables[name].attrs = {**variables[name].attrs, **a}
     ds.coords["depth"] = ((), value, _depth_attrs(source))
     note = f"time series: no depth or pressure channel, {n} samples along '{TIME_DIM}'; " + (
         f"nominal depth {value:g} m {source}" if found else "nominal depth unknown (NaN)"
     )
-    return check_dataset(add_history(ds, *history, note))
+    ds = add_history(ds, *history, note)
+    return check_dataset(ds)

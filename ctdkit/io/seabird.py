@@ -95,8 +95,10 @@ def _fathom_channel(fields: dict[str, str]) -> Channel:
     return classify_channel(int(fields["Number"]), fields["ID"], long)
 
 
-def classify_channel(index: int, short: str, long: str) -> Channel:
+def classify_channel(index: int, short: str, long: str, column: int = -1) -> Channel:
     """Map a Sea-Bird channel to its canonical name from short name, long name and unit.
+
+    ``column`` is its position in the data table when known (see :class:`Channel`).
 
     Examples
     --------
@@ -155,7 +157,7 @@ def classify_channel(index: int, short: str, long: str) -> Channel:
         kind = "time"
     if kind in ("pressure", "depth", "time", "flag"):
         secondary = False
-    return Channel(index, s, long.strip(), unit, kind, secondary, factor, note)
+    return Channel(index, s, long.strip(), unit, kind, secondary, factor, note, column)
 
 
 _DATE_FORMATS = ("%b %d %Y %H:%M:%S", "%b %d %Y %H:%M", "%d/%m/%Y %H:%M", "%d/%m/%Y %H:%M:%S")
@@ -184,6 +186,11 @@ def _float_or_none(text: str) -> float | None:
 def _value(line: str) -> str:
     """Text after the first ``=`` of a header line ('' when there is none)."""
     return line.partition("=")[2].strip()
+
+
+#: First letters of the '# key' lines parse_header reads (name, nquan, span, start_time,
+#: interval, bad_flag): any other '#' line after the channels is skipped at once.
+_HASH_KEY_INITIALS = frozenset("nsib")
 
 
 @dataclass
@@ -215,10 +222,12 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
     header_label = ""
     for i, raw in enumerate(lines):
         line = raw.rstrip("\r\n")
-        if line.strip() == "*END*":
+        if "*END*" in line and line.strip() == "*END*":
             h.end_line = i + 1
             break
         hash_line = line[:1] == "#"  # cheap dispatch: most header lines start with '*'
+        if hash_line and line[2:3] not in _HASH_KEY_INITIALS and h.channels:
+            continue  # '# <sensor …', '# celltm_…' processing lines: nothing to read
         if hash_line and line.startswith("# name"):
             m = _NAME_RE.match(line)
             if not m:
@@ -226,7 +235,8 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
                     f"{path}: line {i + 1}: cannot read '# name' line {line!r}; "
                     "expected '# name N = short: long [unit]'"
                 )
-            h.channels.append(classify_channel(int(m.group(1)), m.group(2), m.group(3) or ""))
+            short, long = m.group(2), m.group(3) or ""
+            h.channels.append(classify_channel(int(m.group(1)), short, long, len(h.channels)))
         elif hash_line and line.startswith("# span"):
             m = re.match(r"#\s*span\s+(\d+)\s*=\s*([^,]+),\s*(\S+)", line)
             if m:
@@ -353,7 +363,7 @@ def _place_channels(channels: list[Channel], nquan: int | None, path: PathLike) 
             FileHeaderWarning,
             stacklevel=4,
         )
-    return [replace(c, column=k) for k, c in enumerate(channels)]
+    return [c if c.column == k else replace(c, column=k) for k, c in enumerate(channels)]
 
 
 def _choose_start_time(
@@ -524,7 +534,7 @@ def _sbe37_upload(
         len(names),
         path=path,
     )
-    h.channels = [replace(classify_channel(j, *n), column=j) for j, n in enumerate(names)]
+    h.channels = [classify_channel(j, *n, column=j) for j, n in enumerate(names)]
     h.attrs["channels_from"] = "SBE37 SeaTerm upload (channels from the instrument's status lines)"
     stamps = pd.to_datetime(
         [f"{m.group(2)} {m.group(3)}" for _, m in rows], format="%d %b %Y %H:%M:%S"
