@@ -24,10 +24,16 @@ from ctdkit.exceptions import (
     UnsafeFileError,
 )
 from ctdkit.io._common import PathLike, open_bytes
-from ctdkit.io._finish import check_dataset
+from ctdkit.io._finish import check_dataset, is_time_series
 from ctdkit.io.columns import columns_to_cast
 from ctdkit.limits import check_limit, inflation_cap
-from ctdkit.profile import ASSUMED_LATITUDE, add_history, pressure_to_depth, validate_profile
+from ctdkit.profile import (
+    ASSUMED_LATITUDE,
+    add_history,
+    pressure_to_depth,
+    split_legs,
+    validate_profile,
+)
 from ctdkit.variables import ARGO_GOOD_FLAGS, CAST_DIM, SAMPLE_DIM, cf_attrs
 
 __all__ = [
@@ -35,6 +41,7 @@ __all__ = [
     "ARGO_QC_ATTRS",
     "HDF5_BUILTIN_FILTERS",
     "check_hdf5_safe",
+    "is_glider",
     "read_netcdf",
     "write_netcdf",
 ]
@@ -208,7 +215,9 @@ def read_netcdf(
           ``pressure``, ``temperature``, ``salinity``, their ``*_qc`` flags,
           ``depth`` from each profile's latitude, and per-cast ``time``,
           ``latitude``, ``longitude``.
-        * trajectory (glider, AUV): one raw cast along ``sample`` in time order.
+        * trajectory (glider, AUV): one raw cast along ``sample`` in time
+          order; a glider's (:func:`is_glider`) yos are legs (``leg``,
+          ``leg_direction`` of :func:`ctdkit.split_legs`, as :func:`ctdkit.io.read_slocum`).
 
     Warns
     -----
@@ -788,4 +797,29 @@ def _read_trajectory(
         out = add_history(
             out, "values outside valid_min/valid_max set to NaN (CF): " + ", ".join(masked)
         )
+    if is_glider(ds.attrs) and not is_time_series(out):
+        out = split_legs(out)  # each dive or climb (yo) is a leg, as read_slocum labels them
     return out
+
+
+#: Global attributes that name the platform of a trajectory file (IOOS glider DAC, OG1,
+#: Seaglider basestation, OOI).
+_PLATFORM_ATTRS = ("platform", "platform_type", "OOI_platform_type", "glider_model")
+
+
+def is_glider(attrs: Mapping[str, Any]) -> bool:
+    """True when a trajectory file's global attributes say it is from a glider.
+
+    A glider file has an attribute whose name starts with ``glider``
+    (``glider_name``, ``glider`` …; IOOS DAC, Seaglider) or a platform
+    attribute whose text contains ``glider`` (``platform_type = 'Slocum
+    Glider'``, OG1 ``platform = 'glider'``).
+
+    Examples
+    --------
+    >>> is_glider({"platform_type": "Slocum Glider"}), is_glider({"platform": "AUV"})
+    (True, False)
+    """
+    if any(str(k).lower().startswith("glider") for k in attrs):
+        return True
+    return any("glider" in str(attrs.get(k, "")).lower() for k in _PLATFORM_ATTRS)
