@@ -7,7 +7,10 @@ seabirdscientific (``read_cnv_file(software="seasoft")``) and pycnv.  A peer
 Run: python benchmarks/bench_io.py [--repeat N] [ZOO_DIR]
 
 Prints one line per file (ctdkit time, each peer's time or its failure, ratio
-peer/ctdkit) and a summary; the docs' benchmark page quotes the summary.
+peer/ctdkit) and a summary with the smallest margin per peer; the docs'
+benchmark page quotes the summary.  Times are the CPU time of the process
+(``time.process_time``), which other jobs on a shared machine do not inflate;
+``--wall`` times the wall clock instead.
 """
 
 from __future__ import annotations
@@ -69,12 +72,17 @@ def data_lines(path: Path) -> int:
     return 0 if end is None else sum(1 for line in lines[end + 1 :] if line.strip())
 
 
-def median_time(fn, repeat: int):
+#: Clock of the timings: CPU time of this process (default; on the shared machine the
+#: wall clock mostly measures the other jobs) or wall time (``--wall``).
+CLOCK = {"cpu": time.process_time, "wall": time.perf_counter}
+
+
+def median_time(fn, repeat: int, clock=time.process_time):
     times, out = [], None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = clock()
         out = fn()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return statistics.median(times), out
 
 
@@ -82,10 +90,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("zoo", nargs="?", type=Path, default=DEFAULT)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--wall", action="store_true", help="time the wall clock, not CPU time")
     args = ap.parse_args()
     logging.disable(logging.CRITICAL)
     warnings.simplefilter("ignore")
     load = os.getloadavg()
+    clock = CLOCK["wall" if args.wall else "cpu"]
+    print(f"clock: {'wall' if args.wall else 'CPU time of the process'}, median of {args.repeat}")
     files = sorted(p for p in args.zoo.rglob("*") if p.suffix.lower() in (".cnv", ".pcnv", ".ros"))
     margin = {p: (float("inf"), "") for p in PEERS}  # peer -> (smallest peer/ctdkit, file)
     wins = {p: [0, 0] for p in PEERS}  # peer -> [files it reads, files where ctdkit is faster]
@@ -94,14 +105,14 @@ def main() -> None:
     for path in files:
         expected = data_lines(path)
         try:
-            t_ours, ds = median_time(lambda p=path: ctdkit.read(p), args.repeat)
+            t_ours, ds = median_time(lambda p=path: ctdkit.read(p), args.repeat, clock)
             ours = f"{t_ours * 1e3:7.1f}ms"
         except ctdkit.FileFormatError:
             t_ours, ours = None, "refused"
         cells = []
         for name, fn in PEERS.items():
             try:
-                t, rows = median_time(lambda f=fn, p=path: f(p), args.repeat)
+                t, rows = median_time(lambda f=fn, p=path: f(p), args.repeat, clock)
             except Exception as exc:  # a peer's failure is a result, not a crash
                 cells.append(f"{'error ' + type(exc).__name__[:11]:>18s}")
                 continue

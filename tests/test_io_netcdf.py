@@ -1,5 +1,7 @@
 """Argo, glider trajectories and the ctdkit CF round trip."""
 
+import warnings
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -230,3 +232,44 @@ def test_write_read_round_trip_any_attrs(tmp_path_factory, attrs):
     back = ctdkit.read(out)
     assert back.attrs == ds.attrs
     assert {k: type(v) for k, v in back.attrs.items()} == {k: type(v) for k, v in ds.attrs.items()}
+
+
+# ---------------------------------------------------------------- fill attributes, position
+
+
+@pytest.mark.parametrize(
+    "attrs", [{"missing_value": "-999"}, {"_FillValue": "-999"}, {"missing_value": -999.0}]
+)
+def test_fill_attributes_round_trip_as_metadata_without_warning(tmp_path, attrs):
+    ds = ctdkit.make_profile(depth=[0.0, 1.0, 2.0], temperature=[10.0, 9.0, 8.0])
+    ds["temperature"].attrs.update(attrs)
+    out = tmp_path / "fill.nc"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no SerializationWarning, no unnamed error
+        ctdkit.write_netcdf(ds, out)
+        back = ctdkit.read(out)
+    assert back.identical(ds)
+
+
+@pytest.mark.parametrize(
+    ("value", "expected"),
+    [(np.float32(45.5), 45.5), (np.int16(45), 45.0), ("45.5", 45.5), ("N45", None)],
+)
+def test_global_latitude_of_a_trajectory_is_kept_and_used(tmp_path, value, expected):
+    import netCDF4
+
+    path = tmp_path / "traj.nc"
+    with netCDF4.Dataset(path, "w") as nc:
+        nc.createDimension("time", 3)
+        nc.createVariable("pressure", "f8", ("time",))[:] = [0.0, 100.0, 200.0]
+        nc.createVariable("temperature", "f8", ("time",))[:] = [10.0, 9.0, 8.0]
+        nc.setncattr("latitude", value)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ctdkit.exceptions.MissingLatitudeWarning)
+        ds = ctdkit.read(path)
+    if expected is None:  # not a number: kept as text apart, never latitude = 'N45'
+        assert "latitude" not in ds.attrs and ds.attrs["header_latitude"] == "N45"
+        return
+    assert ds.attrs["latitude"] == expected and isinstance(ds.attrs["latitude"], float)
+    want = ctdkit.pressure_to_depth([200.0], expected)[0]  # depth at the file's latitude
+    assert ds["depth"].values[-1] == pytest.approx(want, rel=1e-12)

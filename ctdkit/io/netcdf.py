@@ -416,8 +416,11 @@ def _flags_consistent(dtype: np.dtype, attrs: Mapping[str, Any]) -> bool:
 def cf_encode(out: xr.Dataset, encoded: dict[str, str]) -> None:
     """Make ``out`` pass CF-1.8 checks without losing what :func:`read_netcdf` restores.
 
-    By rule, for every variable: a unit text UDUNITS cannot read is stored as
-    ``ctdkit_units`` (with a UDUNITS spelling in ``units`` when there is one);
+    By rule, for every variable: ``_FillValue``/``missing_value`` attributes
+    (metadata of decoded values, of any type) are stored as ``ctdkit_<name>``,
+    so that reading neither masks by them nor drops them; a unit text UDUNITS
+    cannot read is stored as ``ctdkit_units`` (with a UDUNITS spelling in
+    ``units`` when there is one);
     ``status_flag`` variables carry no units; flag attributes that contradict
     their variable (another dtype, another count of meanings) and
     ``ancillary_variables`` naming absent variables are stashed; a variable
@@ -435,6 +438,9 @@ def cf_encode(out: xr.Dataset, encoded: dict[str, str]) -> None:
     for name in list(out.variables):
         var = out[name]
         attrs = dict(var.attrs)
+        for key in ("_FillValue", "missing_value"):
+            if key in attrs:  # metadata here (values are decoded): xarray would mask by it
+                _stash(attrs, key, str(name), encoded)
         unit = attrs.get("units")
         is_flag = "status_flag" in str(attrs.get("standard_name", ""))
         if isinstance(unit, str) and unit:
@@ -779,8 +785,23 @@ def _read_trajectory(
             masked.append(f"{k}: {n}")
 
     attrs = {
-        k: v for k, v in ds.attrs.items() if isinstance(v, (str, int, float)) and k != "start_time"
+        k: v
+        for k, v in _plain(ds.attrs).items()
+        if isinstance(v, (str, int, float)) and k != "start_time"
     }
+    for key, limit in (("latitude", 90.0), ("longitude", 360.0)):
+        if key in attrs:  # a global position (float32, text …): a number, else kept apart
+            value = attrs.pop(key)
+            try:
+                number = float(value)
+            except (TypeError, ValueError):
+                number = float("nan")
+            if abs(number) <= limit:
+                attrs[key] = number
+            else:
+                attrs[f"header_{key}"] = value
+    if latitude is None and "latitude" not in mapping:
+        latitude = attrs.get("latitude")  # for pressure -> depth, as the caller's would be
     attrs["source_format"] = "trajectory netCDF"
     out = columns_to_cast(
         table,
