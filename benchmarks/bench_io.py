@@ -8,7 +8,9 @@ Run: python benchmarks/bench_io.py [--repeat N] [ZOO_DIR]
 
 Prints one line per file (ctdkit time, each peer's time or its failure, ratio
 peer/ctdkit) and a summary with the smallest margin per peer; the docs'
-benchmark page quotes the summary.  Times are the CPU time of the process
+benchmark page quotes the summary.  Each time is the median over ``--repeat``
+batches of one call (a batch lasts at least 20 ms: fast files are read several
+times in a row).  Times are the CPU time of the process
 (``time.process_time``), which other jobs on a shared machine do not inflate;
 ``--wall`` times the wall clock instead.
 """
@@ -77,12 +79,23 @@ def data_lines(path: Path) -> int:
 CLOCK = {"cpu": time.process_time, "wall": time.perf_counter}
 
 
+#: Shortest timed batch [s]: a file read in 1 ms is timed as 20 reads in a row, so that
+#: the clock's resolution and one preemption cannot decide a ratio (as ``timeit`` does).
+MIN_BATCH = 0.02
+
+
 def median_time(fn, repeat: int, clock=time.process_time):
-    times, out = [], None
+    """Median over ``repeat`` batches of the time of one call, and the last result."""
+    t0 = clock()
+    out = fn()  # the first call also sizes the batch (and warms the caches)
+    first = clock() - t0
+    n = max(1, int(MIN_BATCH / max(first, 1e-6)))
+    times = []
     for _ in range(repeat):
         t0 = clock()
-        out = fn()
-        times.append(clock() - t0)
+        for _ in range(n):
+            out = fn()
+        times.append((clock() - t0) / n)
     return statistics.median(times), out
 
 

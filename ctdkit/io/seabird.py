@@ -495,7 +495,8 @@ def parse_cnv(
     table = parse_table(data_lines, numbers, ncols, path=path, fixed_width=11)
     # the header's bad_flag, else SeaSoft's default (never a measured value)
     flag = h.bad_flag if h.bad_flag is not None else DEFAULT_BAD_FLAG
-    bad = np.isclose(table, flag, rtol=1e-6, atol=0.0)
+    with np.errstate(invalid="ignore"):  # np.isclose(rtol=1e-6, atol=0), without its overhead
+        bad = np.abs(table - flag) <= 1e-6 * abs(flag)
     for c in h.channels:
         if c.kind != "flag":
             table[bad[:, c.column], c.column] = np.nan
