@@ -228,6 +228,7 @@ def finish_series(
     *,
     time: np.ndarray | None,
     path: PathLike,
+    found: Sequence[str],
     extra: Mapping[str, np.ndarray] | None = None,
     var_attrs: Mapping[str, Mapping[str, Any]] | None = None,
     header: Mapping[str, Any] | None = None,
@@ -246,17 +247,18 @@ def finish_series(
     the header (:func:`nominal_depth` of ``header``) when it gives one, else
     NaN with a comment saying it is unknown.
 
+    ``found`` are the file's channel names, for the error message.
+
     Raises
     ------
     FileFormatError
         No time for the samples (a record without depth needs its times),
-        naming the file.
+        naming the file and its channels.
     """
-    columns = [*core, *(extra or {})]
     if time is None or np.isnat(time).all():
         raise FileFormatError(
             f"{path}: no depth or pressure channel, and no sample times for a time series; "
-            f"channels found: {columns} (map one with variables={{'depth': COLUMN}} or "
+            f"channels found: {list(found)} (map one with variables={{'depth': COLUMN}} or "
             "--var depth=COLUMN)"
         )
     found = nominal_depth(header or {})

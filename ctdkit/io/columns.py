@@ -288,7 +288,7 @@ def columns_to_cast(
         instrument=instrument,
         attrs=meta,
         history=history,
-        **({"source_file": path} if profile else {"path": path, "header": meta}),
+        **({"source_file": path} if profile else {"path": path, "header": meta, "found": columns}),
     )
 
 

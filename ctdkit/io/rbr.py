@@ -113,5 +113,5 @@ def read_rsk(path: PathLike, *, latitude: float | None = None) -> xr.Dataset:
         instrument=f"RBR {inst[1]} {inst[0]}" if inst else "RBR",
         attrs={"start_time_source": "first tstamp (UTC)"},
         history=history,
-        **({"source_file": p} if profile else {"path": p}),
+        **({"source_file": p} if profile else {"path": p, "found": found}),
     )

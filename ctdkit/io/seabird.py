@@ -641,7 +641,11 @@ def _to_cast(
         instrument=h.attrs.get("instrument", "Sea-Bird CTD"),
         attrs=attrs,
         history=[f"read_cnv: {len(table)} scans, {len(channels)} channels", *history],
-        **({"source_file": path} if build is finish_cast else {"path": path, "header": h.attrs}),
+        **(
+            {"source_file": path}
+            if build is finish_cast
+            else {"path": path, "header": h.attrs, "found": names_all}
+        ),
     )
     if h.start_time is not None and not h.start_time_utc:
         ds.attrs["start_time"] = local_time_text(h.start_time)
