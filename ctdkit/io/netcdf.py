@@ -24,9 +24,16 @@ from ctdkit.exceptions import (
     UnsafeFileError,
 )
 from ctdkit.io._common import PathLike, open_bytes
+from ctdkit.io._finish import check_dataset, is_time_series
 from ctdkit.io.columns import columns_to_cast
 from ctdkit.limits import check_limit, inflation_cap
-from ctdkit.profile import ASSUMED_LATITUDE, add_history, pressure_to_depth, validate_profile
+from ctdkit.profile import (
+    ASSUMED_LATITUDE,
+    add_history,
+    pressure_to_depth,
+    split_legs,
+    validate_profile,
+)
 from ctdkit.variables import ARGO_GOOD_FLAGS, CAST_DIM, SAMPLE_DIM, cf_attrs
 
 __all__ = [
@@ -34,6 +41,7 @@ __all__ = [
     "ARGO_QC_ATTRS",
     "HDF5_BUILTIN_FILTERS",
     "check_hdf5_safe",
+    "is_glider",
     "read_netcdf",
     "write_netcdf",
 ]
@@ -207,7 +215,9 @@ def read_netcdf(
           ``pressure``, ``temperature``, ``salinity``, their ``*_qc`` flags,
           ``depth`` from each profile's latitude, and per-cast ``time``,
           ``latitude``, ``longitude``.
-        * trajectory (glider, AUV): one raw cast along ``sample`` in time order.
+        * trajectory (glider, AUV): one raw cast along ``sample`` in time
+          order; a glider's (:func:`is_glider`) yos are legs (``leg``,
+          ``leg_direction`` of :func:`ctdkit.split_legs`, as :func:`ctdkit.io.read_slocum`).
 
     Warns
     -----
@@ -274,7 +284,8 @@ def write_netcdf(
     Parameters
     ----------
     ds : xarray.Dataset
-        A profile Dataset (checked with :func:`ctdkit.validate_profile`).
+        A profile Dataset (checked with :func:`ctdkit.validate_profile`), or a
+        moored time series (dimension ``time``, scalar ``depth``).
     path : str or path-like
         Output file, written to a temporary file in its folder and renamed into
         place (:func:`ctdkit._files.write_atomic`): a failure leaves the old
@@ -304,7 +315,7 @@ def write_netcdf(
     >>> read_netcdf(out).identical(ds)
     True
     """
-    validate_profile(ds)
+    check_dataset(ds)
     out = ds.copy(deep=False)
     encoded: dict[str, str] = {}
 
@@ -405,8 +416,11 @@ def _flags_consistent(dtype: np.dtype, attrs: Mapping[str, Any]) -> bool:
 def cf_encode(out: xr.Dataset, encoded: dict[str, str]) -> None:
     """Make ``out`` pass CF-1.8 checks without losing what :func:`read_netcdf` restores.
 
-    By rule, for every variable: a unit text UDUNITS cannot read is stored as
-    ``ctdkit_units`` (with a UDUNITS spelling in ``units`` when there is one);
+    By rule, for every variable: ``_FillValue``/``missing_value`` attributes
+    (metadata of decoded values, of any type) are stored as ``ctdkit_<name>``,
+    so that reading neither masks by them nor drops them; a unit text UDUNITS
+    cannot read is stored as ``ctdkit_units`` (with a UDUNITS spelling in
+    ``units`` when there is one);
     ``status_flag`` variables carry no units; flag attributes that contradict
     their variable (another dtype, another count of meanings) and
     ``ancillary_variables`` naming absent variables are stashed; a variable
@@ -414,7 +428,8 @@ def cf_encode(out: xr.Dataset, encoded: dict[str, str]) -> None:
     name); latitude/longitude get their standard names; int64 is written as
     int32 (CF-1.8 has no 64-bit integers) when the values fit, else float64,
     and restored on reading; times are float64 nanoseconds (exact for spans up
-    to 104 days; seconds beyond) since their first whole second.  Missing
+    to 104 days; seconds beyond) since their first whole second, without a fill
+    value when they are a coordinate (a time series' ``time``).  Missing
     global ``title``/``source``/``references``/``Conventions`` are filled.
     Everything added is listed in ``ctdkit_encoded_attrs`` /
     ``ctdkit_cf_added`` so that :func:`read_netcdf`
@@ -423,6 +438,9 @@ def cf_encode(out: xr.Dataset, encoded: dict[str, str]) -> None:
     for name in list(out.variables):
         var = out[name]
         attrs = dict(var.attrs)
+        for key in ("_FillValue", "missing_value"):
+            if key in attrs:  # metadata here (values are decoded): xarray would mask by it
+                _stash(attrs, key, str(name), encoded)
         unit = attrs.get("units")
         is_flag = "status_flag" in str(attrs.get("standard_name", ""))
         if isinstance(unit, str) and unit:
@@ -465,6 +483,8 @@ def cf_encode(out: xr.Dataset, encoded: dict[str, str]) -> None:
             # integer ns offsets below 2**53 (104 days) are exact in float64
             step = "nanoseconds" if span < 2**53 else "seconds"
             var.encoding.update(units=f"{step} since {epoch}", dtype="float64", calendar="standard")
+            if name in var.dims and good.size == var.size:  # CF: no fill on a coordinate
+                var.encoding["_FillValue"] = None
         var.attrs = attrs
     defaults = {
         "title": f"{out.attrs.get('instrument', 'CTD')} cast"
@@ -765,8 +785,23 @@ def _read_trajectory(
             masked.append(f"{k}: {n}")
 
     attrs = {
-        k: v for k, v in ds.attrs.items() if isinstance(v, (str, int, float)) and k != "start_time"
+        k: v
+        for k, v in _plain(ds.attrs).items()
+        if isinstance(v, (str, int, float)) and k != "start_time"
     }
+    for key, limit in (("latitude", 90.0), ("longitude", 360.0)):
+        if key in attrs:  # a global position (float32, text …): a number, else kept apart
+            value = attrs.pop(key)
+            try:
+                number = float(value)
+            except (TypeError, ValueError):
+                number = float("nan")
+            if abs(number) <= limit:
+                attrs[key] = number
+            else:
+                attrs[f"header_{key}"] = value
+    if latitude is None and "latitude" not in mapping:
+        latitude = attrs.get("latitude")  # for pressure -> depth, as the caller's would be
     attrs["source_format"] = "trajectory netCDF"
     out = columns_to_cast(
         table,
@@ -783,4 +818,29 @@ def _read_trajectory(
         out = add_history(
             out, "values outside valid_min/valid_max set to NaN (CF): " + ", ".join(masked)
         )
+    if is_glider(ds.attrs) and not is_time_series(out):
+        out = split_legs(out)  # each dive or climb (yo) is a leg, as read_slocum labels them
     return out
+
+
+#: Global attributes that name the platform of a trajectory file (IOOS glider DAC, OG1,
+#: Seaglider basestation, OOI).
+_PLATFORM_ATTRS = ("platform", "platform_type", "OOI_platform_type", "glider_model")
+
+
+def is_glider(attrs: Mapping[str, Any]) -> bool:
+    """True when a trajectory file's global attributes say it is from a glider.
+
+    A glider file has an attribute whose name starts with ``glider``
+    (``glider_name``, ``glider`` …; IOOS DAC, Seaglider) or a platform
+    attribute whose text contains ``glider`` (``platform_type = 'Slocum
+    Glider'``, OG1 ``platform = 'glider'``).
+
+    Examples
+    --------
+    >>> is_glider({"platform_type": "Slocum Glider"}), is_glider({"platform": "AUV"})
+    (True, False)
+    """
+    if any(str(k).lower().startswith("glider") for k in attrs):
+        return True
+    return any("glider" in str(attrs.get(k, "")).lower() for k in _PLATFORM_ATTRS)

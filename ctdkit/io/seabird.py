@@ -21,7 +21,7 @@ from ctdkit.io._common import (
     sanitize_name,
     unique_name,
 )
-from ctdkit.io._finish import finish_cast
+from ctdkit.io._finish import finish_cast, finish_series
 from ctdkit.io.positions import parse_lat_lon
 
 __all__ = [
@@ -79,6 +79,7 @@ class Channel:
 _NAME_RE = re.compile(r"^#\s*name\s+(\d+)\s*=\s*([^:]*?)\s*(?::\s*(.*))?$")
 # Fathom (Sea-Bird's newer software) lists its columns as XML in '#' lines instead.
 _XML_RE = re.compile(r"<(Column|Name|Units|Type|BadFlag)\b([^>]*)>([^<]*)")
+_DEVICE_RE = re.compile(r"DeviceType='([^']+)'(?:\s+SerialNumber='([^']*)')?")
 #: Bad-flag value SeaSoft and Fathom write when the header does not say (-9.990e-29).
 DEFAULT_BAD_FLAG = -9.990e-29
 
@@ -94,8 +95,10 @@ def _fathom_channel(fields: dict[str, str]) -> Channel:
     return classify_channel(int(fields["Number"]), fields["ID"], long)
 
 
-def classify_channel(index: int, short: str, long: str) -> Channel:
+def classify_channel(index: int, short: str, long: str, column: int = -1) -> Channel:
     """Map a Sea-Bird channel to its canonical name from short name, long name and unit.
+
+    ``column`` is its position in the data table when known (see :class:`Channel`).
 
     Examples
     --------
@@ -154,7 +157,7 @@ def classify_channel(index: int, short: str, long: str) -> Channel:
         kind = "time"
     if kind in ("pressure", "depth", "time", "flag"):
         secondary = False
-    return Channel(index, s, long.strip(), unit, kind, secondary, factor, note)
+    return Channel(index, s, long.strip(), unit, kind, secondary, factor, note, column)
 
 
 _DATE_FORMATS = ("%b %d %Y %H:%M:%S", "%b %d %Y %H:%M", "%d/%m/%Y %H:%M", "%d/%m/%Y %H:%M:%S")
@@ -185,6 +188,11 @@ def _value(line: str) -> str:
     return line.partition("=")[2].strip()
 
 
+#: First letters of the '# key' lines parse_header reads (name, nquan, span, start_time,
+#: interval, bad_flag): any other '#' line after the channels is skipped at once.
+_HASH_KEY_INITIALS = frozenset("nsib")
+
+
 @dataclass
 class Header:
     """What :func:`parse_header` reads from a Sea-Bird header (``.cnv``, ``.btl``, ``.ros``)."""
@@ -210,13 +218,16 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
     xml_column: dict[str, str] = {}
     nquan: int | None = None
     nmea_time = system_time = upload_time = None
+    device: re.Match[str] | None = None
     header_label = ""
     for i, raw in enumerate(lines):
         line = raw.rstrip("\r\n")
-        if line.strip() == "*END*":
+        if "*END*" in line and line.strip() == "*END*":
             h.end_line = i + 1
             break
         hash_line = line[:1] == "#"  # cheap dispatch: most header lines start with '*'
+        if hash_line and line[2:3] not in _HASH_KEY_INITIALS and h.channels:
+            continue  # '# <sensor …', '# celltm_…' processing lines: nothing to read
         if hash_line and line.startswith("# name"):
             m = _NAME_RE.match(line)
             if not m:
@@ -224,7 +235,8 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
                     f"{path}: line {i + 1}: cannot read '# name' line {line!r}; "
                     "expected '# name N = short: long [unit]'"
                 )
-            h.channels.append(classify_channel(int(m.group(1)), m.group(2), m.group(3) or ""))
+            short, long = m.group(2), m.group(3) or ""
+            h.channels.append(classify_channel(int(m.group(1)), short, long, len(h.channels)))
         elif hash_line and line.startswith("# span"):
             m = re.match(r"#\s*span\s+(\d+)\s*=\s*([^,]+),\s*(\S+)", line)
             if m:
@@ -301,6 +313,8 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
                 upload_time = _parse_time(_value(body))
             elif body.startswith("Sea-Bird") and "instrument" not in h.attrs:
                 h.attrs["instrument"] = " ".join(body.replace("Data File:", "").split())
+            elif device is None and "DeviceType='" in body:  # SeatermV2 XML (SBE 56 …)
+                device = _DEVICE_RE.search(body)
     else:
         raise FileFormatError(
             f"{path}: truncated header: no '*END*' line found in {len(lines)} lines; "
@@ -314,6 +328,8 @@ def parse_header(lines: list[str], path: PathLike) -> Header:
                 h.latitude = parse_lat_lon(body, "N", "S")
             elif h.longitude is None and re.fullmatch(r"\d{1,3}\s+\d{1,2}(\.\d+)?\s*[EW]", body):
                 h.longitude = parse_lat_lon(body, "E", "W")
+    if device is not None and "instrument" not in h.attrs:  # no '* Sea-Bird …' line
+        h.attrs["instrument"] = f"Sea-Bird {device.group(1)} {device.group(2)}".strip()
     if not h.channels and xml_channels:
         h.channels = xml_channels
         h.attrs["channels_from"] = "Fathom <Columns> header (no '# name' lines)"
@@ -347,7 +363,7 @@ def _place_channels(channels: list[Channel], nquan: int | None, path: PathLike) 
             FileHeaderWarning,
             stacklevel=4,
         )
-    return [replace(c, column=k) for k, c in enumerate(channels)]
+    return [c if c.column == k else replace(c, column=k) for k, c in enumerate(channels)]
 
 
 def _choose_start_time(
@@ -479,7 +495,8 @@ def parse_cnv(
     table = parse_table(data_lines, numbers, ncols, path=path, fixed_width=11)
     # the header's bad_flag, else SeaSoft's default (never a measured value)
     flag = h.bad_flag if h.bad_flag is not None else DEFAULT_BAD_FLAG
-    bad = np.isclose(table, flag, rtol=1e-6, atol=0.0)
+    with np.errstate(invalid="ignore"):  # np.isclose(rtol=1e-6, atol=0), without its overhead
+        bad = np.abs(table - flag) <= 1e-6 * abs(flag)
     for c in h.channels:
         if c.kind != "flag":
             table[bad[:, c.column], c.column] = np.nan
@@ -518,7 +535,7 @@ def _sbe37_upload(
         len(names),
         path=path,
     )
-    h.channels = [replace(classify_channel(j, *n), column=j) for j, n in enumerate(names)]
+    h.channels = [classify_channel(j, *n, column=j) for j, n in enumerate(names)]
     h.attrs["channels_from"] = "SBE37 SeaTerm upload (channels from the instrument's status lines)"
     stamps = pd.to_datetime(
         [f"{m.group(2)} {m.group(3)}" for _, m in rows], format="%d %b %Y %H:%M:%S"
@@ -591,11 +608,6 @@ def _to_cast(
             f"{path}: no temperature channel; channels found: {names_all} "
             "(map one with variables={'temperature': COLUMN} or --var temperature=COLUMN)"
         )
-    if "depth" not in data and "pressure" not in data:
-        raise FileFormatError(
-            f"{path}: no depth or pressure channel; channels found: {names_all} "
-            "(map one with variables={'depth': COLUMN})"
-        )
     if "time" in data:
         tcol = data.pop("time")
         tchan = next(c for c in channels if assigned.get(c.column) == "time")
@@ -617,7 +629,8 @@ def _to_cast(
     if h.start_time_source:
         attrs["start_time_source"] = h.start_time_source
     canon = ("temperature", "depth", "pressure", "conductivity", "salinity")
-    ds = finish_cast(
+    build = finish_cast if {"depth", "pressure"} & set(data) else finish_series
+    ds = build(
         {k: data.pop(k) for k in canon if k in data},
         extra=data,
         var_attrs=var_attrs,
@@ -626,9 +639,13 @@ def _to_cast(
         longitude=h.longitude,
         start_time=h.start_time if h.start_time_utc else None,
         instrument=h.attrs.get("instrument", "Sea-Bird CTD"),
-        source_file=path,
         attrs=attrs,
         history=[f"read_cnv: {len(table)} scans, {len(channels)} channels", *history],
+        **(
+            {"source_file": path}
+            if build is finish_cast
+            else {"path": path, "header": h.attrs, "found": names_all}
+        ),
     )
     if h.start_time is not None and not h.start_time_utc:
         ds.attrs["start_time"] = local_time_text(h.start_time)
