@@ -170,6 +170,12 @@ def vertical_dim(ds: xr.Dataset) -> str:
         raise ProfileSchemaError(
             f"temperature must have '{SAMPLE_DIM}' or '{DEPTH_DIM}' as its last dimension; "
             f"found dims {dims}"
+            + (
+                " (a time series at one depth, as a moored logger records: it has no profile "
+                "to take a gradient or a thermocline from)"
+                if dims == ("time",)
+                else ""
+            )
         )
     return str(dims[-1])
 

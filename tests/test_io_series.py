@@ -116,3 +116,9 @@ def test_cli_reads_converts_and_profile_commands_refuse_in_one_line(tmp_path, ru
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "a time series" in lines[0] and "'ctdkit fit'" in lines[0]
     assert "Traceback" not in r.stderr
+
+
+def test_profile_functions_refuse_a_series_saying_what_it_is(tmp_path):
+    ds = ctdkit.read(_cnv(tmp_path))
+    with pytest.raises(ctdkit.ProfileSchemaError, match="a time series at one depth"):
+        ctdkit.fit_thermocline(ds)
