@@ -107,6 +107,9 @@ def test_cli_reads_converts_and_profile_commands_refuse_in_one_line(tmp_path, ru
     r = run_cli("read", src, "--depth", "47", "--json")
     assert r.returncode == 0, r.stderr
     assert '"vertical_dim": "time"' in r.stdout and '"depth_min_m": 47.0' in r.stdout
+    # the record's first and last time (timeS 0 and 600 s after the start time)
+    assert '"time_first": "2018-04-30T14:00:00"' in r.stdout
+    assert '"time_last": "2018-04-30T14:10:00"' in r.stdout
     out = tmp_path / "out.nc"
     r = run_cli("convert", src, out, "--depth", "47")
     assert r.returncode == 0, r.stderr

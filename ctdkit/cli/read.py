@@ -43,8 +43,21 @@ def summary(ds: xr.Dataset) -> dict[str, Any]:
         "temperature_max_c": float(np.nanmax(ds["temperature"].values))
         if np.isfinite(ds["temperature"].values).any()
         else None,
+        **_time_range(ds),
         "metadata": {k: ds.attrs[k] for k in meta_keys if k in ds.attrs},
     }
+
+
+def _time_range(ds: xr.Dataset) -> dict[str, str]:
+    """``time_first``/``time_last`` (ISO 8601, to the second) of a datetime ``time``, if any."""
+    if "time" not in ds.variables or not np.issubdtype(ds["time"].dtype, np.datetime64):
+        return {}
+    t = np.asarray(ds["time"].values).ravel()
+    t = t[~np.isnat(t)]
+    if not t.size:
+        return {}
+    iso = np.datetime_as_string(np.array([t.min(), t.max()]), unit="s")
+    return {"time_first": str(iso[0]), "time_last": str(iso[1])}
 
 
 def run(args: argparse.Namespace) -> int:
@@ -61,6 +74,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"depth:      {info['depth_min_m']:.2f} … {info['depth_max_m']:.2f} m")
     if info["temperature_min_c"] is not None:
         print(f"temperature:{info['temperature_min_c']:8.3f} … {info['temperature_max_c']:.3f} °C")
+    if "time_first" in info:
+        print(f"time:       {info['time_first']} … {info['time_last']}")
     for k, v in info["metadata"].items():
         print(f"{k + ':':<12}{v}")
     return 0
