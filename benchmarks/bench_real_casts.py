@@ -14,7 +14,7 @@ legs, lake days, Argo profiles) that meet each target; then the same for the
 held-back files (:data:`HELD_BACK`, chosen before the column stage was tuned and
 run only to report).
 
-    python benchmarks/bench_real_casts.py [--data ../shared/data]
+    python benchmarks/bench_real_casts.py [--data ../shared/data] [--tuning]
 
 The output is kept in ``docs/user/bench_real_casts.txt``.
 """
@@ -200,6 +200,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     here = Path(__file__).resolve().parents[1]
     parser.add_argument("--data", type=Path, default=here.parent / "shared" / "data")
+    parser.add_argument(
+        "--tuning", action="store_true", help="the tuning set only (not the held-back files)"
+    )
     args = parser.parse_args()
     data = args.data
     t0 = time.perf_counter()
@@ -213,6 +216,8 @@ def main() -> None:
     for rel in ("argo/D4902337_219.nc", "argo/D4903224_012.nc"):
         sets.append((f"{rel} (profiles)", _profiles(_read(data / rel))))
     multi(sets)
+    if args.tuning:
+        return
     print("\nHeld-back set\n")
     single(data, HELD_BACK)
     multi([(f"{rel} (profiles)", _profiles(_read(data / rel))) for rel in HELD_BACK_MULTI])

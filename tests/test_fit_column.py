@@ -73,11 +73,38 @@ def test_column_fit_of_a_thermocline_between_linear_layers():
     # rmse_column compares 1 m bin means with the model at their mean depth: the curvature
     # of T inside a bin of the 2 m-thick step adds a few hundredths
     assert fit.rmse_column < 0.1 and fit.rmse < 0.05
-    # the drawn model peaks where the reported peak is (held within 0.05 m)
+    # the drawn model peaks where the reported peak is (held in the peak fit's thermocline;
+    # on a smooth cast the column's free optimum is there)
     assert fit.model_params["z_max_gradient"] == pytest.approx(p["z_max_gradient"], abs=0.05)
     # column=False: the one-stage window fit, whose layers are local
     win = fit_thermocline(z, t.temperature(z), column=False)
     assert win.depth_range[0] > 0.0 and not win.column
+
+
+def test_a_column_fit_covers_the_range_it_describes():
+    # a broad metalimnion (8 °C over ~40 m) with a sharp 1.5 °C step at 62 m, an
+    # isothermal mixed layer and a curved deep layer.  The peak fit's thermocline is the
+    # step's (~1.5 m), so the first column reaches 73 m only, while the column fit's
+    # layers end at ~46 and ~69 m: its described range (to z_bottom + (z_bottom - z_top),
+    # ~92 m) would be an extrapolation (measured rmse_column 0.65 °C, gradient_below
+    # 0.15 °C/m).  Extended and refitted it covers it: measured rmse_column 0.18 °C,
+    # z_top 44.1 m, z_bottom 73.6 m (the 10 % edges of the tanh: 38 / 84 m)
+    z = np.arange(0.0, 250.0, 0.5)
+    rng = np.random.default_rng(3)
+    t = 26 - 4 * (1 + np.tanh((z - 60) / 12)) - 0.75 * (1 + np.tanh((z - 62) / 0.6))
+    t = t - 2 * (1 - np.exp(-np.maximum(z - 100, 0) / 60)) + rng.normal(0, 0.005, z.size)
+    fit = fit_thermocline(z, t)
+    p = fit.params
+    assert fit.success and fit.column, fit.message
+    lo, hi = fit.depth_range
+    assert hi >= p["z_bottom"] + (p["z_bottom"] - p["z_top"])
+    assert fit.rmse_column < 0.25
+    assert p["surface_temperature"] == pytest.approx(26.0, abs=0.2)
+    assert abs(p["gradient_above"]) < 0.02 and abs(p["gradient_below"]) < 0.05
+    assert 38.0 < p["z_top"] < 48.0 and 70.0 < p["z_bottom"] < 84.0
+    # the peak is the step's (peak stage); the drawn model peaks inside the thermocline
+    assert p["z_max_gradient"] == pytest.approx(62.0, abs=1.0)
+    assert p["z_top"] < fit.model_params["z_max_gradient"] < p["z_bottom"]
 
 
 # the casts of the tuning set (docs/user/bench_real_casts.txt) that meet all four targets
@@ -124,13 +151,38 @@ def test_real_lake_days_column_targets(shared_data):
     assert fit.success.sum() >= 40 and good >= 0.7 * fit.column.sum(), (good, fit.column.sum())
 
 
-def test_a_failed_column_reports_no_layer_parameters(shared_data):
-    # dPIRX010: a staircase whose column no six-parameter profile describes (RMSE > 0.5)
-    fit = fit_thermocline(_read(shared_data, "ctd/dPIRX010.cnv"), variable="temperature_2")
+def test_a_failed_column_reports_no_layer_parameters():
+    # a cold surface layer over a warm one (T rises by 4 °C at 8 m) above the thermocline:
+    # no six-parameter profile (linear mixed layer) describes that column (RMSE > 0.5 °C)
+    z = np.arange(0.0, 120.0, 0.5)
+    t = 20 + 2 * (1 + np.tanh((z - 8) / 1.0)) - 6 * (1 + np.tanh((z - 20) / 1.5))
+    fit = fit_thermocline(z, t)
     assert fit.success and not fit.column
     assert np.isnan(fit.params["surface_temperature"]) and np.isnan(fit.params["gradient_above"])
     assert fit.params["z_top"] < fit.params["z_max_gradient"] < fit.params["z_bottom"]
+    assert fit.params["z_max_gradient"] == pytest.approx(20.0, abs=0.1)
     assert "the column fit failed (poor fit" in fit.message
+
+
+def test_a_sharp_step_inside_a_wide_metalimnion(shared_data):
+    # dPIRX010 (secondary sensor): a 1.2 °C/m step at 69 m inside a metalimnion of
+    # 0.2-0.4 °C/m from 40 to 95 m.  With the column's peak held at the step (0.05 m)
+    # no profile fitted it (RMSE > 0.5 °C); held inside the peak fit's thermocline the
+    # column describes it (measured rmse_column 0.33 °C, z_top 35.8 m, z_bottom 116 m,
+    # its range extended to cover z_bottom + (z_bottom - z_top)), and the reported peak
+    # stays the peak stage's
+    ds = _read(shared_data, "ctd/dPIRX010.cnv")
+    fit = fit_thermocline(ds, variable="temperature_2")
+    d = _down(ds)
+    ref = reference(d["depth"].values, d["temperature_2"].values)
+    p = fit.params
+    assert fit.success and fit.column, fit.message
+    assert abs(p["z_max_gradient"] - ref["peak"]) <= 1.0
+    assert p["z_top"] < 45.0 and p["z_bottom"] > 90.0
+    assert fit.rmse_column <= 0.4
+    assert abs(p["surface_temperature"] - ref["t_mixed"]) < 1.5  # measured 1.1: a warm skin
+    lo, hi = fit.depth_range
+    assert hi >= p["z_bottom"] + (p["z_bottom"] - p["z_top"])
 
 
 # -------------------------------------------------------------------- 2. every sampling

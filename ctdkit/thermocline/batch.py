@@ -599,9 +599,14 @@ def _fit_block(
 COLUMN_SPAN = 3.0
 #: Least depth [m] the column fit reaches below the thermocline bottom.
 COLUMN_PAD = 10.0
-#: Half-width [m] of the interval in which the column fit holds its peak (around the
-#: peak fit's ``z_max_gradient``): the drawn model peaks where the reported peak is.
+#: Least half-width [m] of the interval in which the column fit holds its peak (around
+#: the peak fit's ``z_max_gradient``); the interval is the peak fit's thermocline
+#: ``[z_top, z_bottom]`` when wider: a sharp step inside a wide metalimnion sets the
+#: reported peak (:data:`PEAK_STAGE`), not the shape of the column.
 COLUMN_HOLD = 0.05
+#: Times the column stage extends its column to cover the range it describes (see
+#: :func:`_column_stage`).
+COLUMN_EXTEND = 2
 #: Width pairs of ``starts`` the column stage tries (None: all; its start is the peak fit's peak
 #: with the data's half-height widths).
 COLUMN_STARTS = None
@@ -663,13 +668,64 @@ def _binned_rmse(mdl, pub, zs, ts, lo, hi):
         return np.sqrt(d2.sum(-1) / np.maximum(use.sum(-1), 1)) + np.where(use.any(-1), 0, np.nan)
 
 
+def _edge_guess(g: Guess, centre: FloatArray) -> Guess:
+    """The guess whose half-height points put the model's thermocline ends at the data's edges.
+
+    ``Guess.edge_top``/``edge_bottom`` (:data:`EDGE_FRACTION` of the peak) are where a
+    parabolic arc of the six-parameter model ends; its half height is at
+    ``1/sqrt(2)`` of the arc from the peak (as :meth:`SixParameterModel.guess` assumes).
+    """
+    et = np.minimum(g.edge_top, centre - 0.5 * g.spacing)
+    eb = np.maximum(g.edge_bottom, centre + 0.5 * g.spacing)
+    top = centre - (centre - et) / np.sqrt(2.0)
+    bottom = centre + (eb - centre) / np.sqrt(2.0)
+    return Guess(**{**g.__dict__, "z_max": centre, "z_top": top, "z_bottom": bottom})
+
+
+def _column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held):
+    """The lowest-cost fit over ``[zlo, hi]`` of the starts of each guess of ``guesses``.
+
+    The first guess gets every width pair of ``starts`` (those after the first only
+    where its first fit leaves residuals above ``restart`` noise levels); the others
+    one start each.  Returns values, errors, RSS, status, iterations, the number of
+    levels and the depth range of the levels fitted.
+    """
+    with np.errstate(invalid="ignore"):
+        inwin = (ws > 0) & (zs >= zlo[:, None]) & (zs <= hi[:, None])
+    zc, tc, wc, _ = _gather(zs, ts, ws, inwin)
+    best = None
+    for k, g in enumerate(guesses):
+        sub = starts[:COLUMN_STARTS] if k == 0 else starts[:1]
+        fit = nonlinear_fit(mdl, zc, tc, wc, g, zlo, hi, lm, sub, restart, peak=held)
+        if best is None:
+            best = list(fit)
+            continue
+        with np.errstate(invalid="ignore"):
+            take = fit[3] & (~best[3] | (fit[2] < best[2]))
+        for i in range(4):
+            best[i][take] = fit[i][take]
+        best[4] = best[4] + fit[4]
+    dmin, dmax = _fitted_range(zc, wc)
+    rm = np.sqrt(best[2] / np.maximum(wc.sum(-1), 1e-300))
+    return (*best, (wc > 0).sum(-1), dmin, dmax, rm)
+
+
 def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restart, max_rmse):
     """Fit the model to the whole column of the casts ``rows`` whose peak fit succeeded.
 
     The column runs from the shallowest level to :data:`COLUMN_SPAN` thermocline
     thicknesses (at least :data:`COLUMN_PAD` m) below the peak fit's bottom; the peak
-    is held within :data:`COLUMN_HOLD` of the peak fit's (for a model whose peak
-    parameter is the maximum-gradient depth, ``peak_is_max``; a sigmoid starts there).
+    is held inside the peak fit's thermocline (at least :data:`COLUMN_HOLD` around
+    the peak fit's peak; for a model whose peak parameter is the maximum-gradient
+    depth, ``peak_is_max``; a sigmoid starts there), so the drawn model's own peak
+    (``model_values``) may differ from the reported one.  Two guesses start it: the
+    data's half-height widths (with every width pair of ``starts``) and the data's
+    thermocline edges (:func:`_edge_guess`, one start); the lower cost wins.
+    Where the range the fit describes, down to ``z_bottom + (z_bottom - z_top)``,
+    reaches below the levels it was fitted to (and the cast goes deeper), the column
+    is extended to :data:`COLUMN_SPAN` of the column fit's own thicknesses below its
+    bottom and refitted, up to :data:`COLUMN_EXTEND` times: the described range is
+    not an extrapolation.
     Where the column fit succeeds its parameters replace those of the peak fit except
     :data:`PEAK_STAGE`.
     """
@@ -679,19 +735,41 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     zt, zb, zm = peak[:, i_t], peak[:, i_b], peak[:, i_m]
     thick = np.maximum(zb - zt, np.maximum(2 * g.spacing, 1.0))
     hi = np.minimum(zhi, zb + np.maximum(COLUMN_SPAN * thick, COLUMN_PAD))
-    with np.errstate(invalid="ignore"):
-        inwin = (ws > 0) & (zs >= zlo[:, None]) & (zs <= hi[:, None])
-    zc, tc, wc, _ = _gather(zs, ts, ws, inwin)
+    centre = np.where(np.isfinite(zm), zm, g.z_max)
+    guesses = [Guess(**{**g.__dict__, "z_max": centre}), _edge_guess(g, centre)]
     held = None
-    if mdl.peak_index is not None:
-        centre = np.where(np.isfinite(zm), zm, g.z_max)
-        g = Guess(**{**g.__dict__, "z_max": centre})
-        if mdl.peak_is_max:
-            held = (centre - COLUMN_HOLD, centre + COLUMN_HOLD)
-    val, se, rss, conv, it = nonlinear_fit(
-        mdl, zc, tc, wc, g, zlo, hi, lm, starts[:COLUMN_STARTS], restart, peak=held
-    )
-    rm = np.sqrt(rss / np.maximum(wc.sum(-1), 1e-300))
+    if mdl.peak_is_max:
+        held = (np.minimum(zt, centre - COLUMN_HOLD), np.maximum(zb, centre + COLUMN_HOLD))
+    fit = list(_column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held))
+    val, dmax = fit[0], fit[7]
+    for _ in range(COLUMN_EXTEND):
+        vt, vb = val[:, i_t], val[:, i_b]
+        with np.errstate(invalid="ignore"):
+            short = fit[3] & (vb + (vb - vt) > dmax + g.spacing) & (zhi > dmax + g.spacing)
+        idx = np.flatnonzero(short)
+        if not idx.size:
+            break
+        thick = np.maximum(vb[idx] - vt[idx], np.maximum(2 * g.spacing[idx], 1.0))
+        hi[idx] = np.minimum(zhi[idx], vb[idx] + np.maximum(COLUMN_SPAN * thick, COLUMN_PAD))
+        part = _column_fit(
+            mdl,
+            zs[idx],
+            ts[idx],
+            ws[idx],
+            [x.take(idx) for x in guesses],
+            zlo[idx],
+            hi[idx],
+            lm,
+            starts,
+            restart,
+            None if held is None else (held[0][idx], held[1][idx]),
+        )
+        for i, v in enumerate(part):
+            if i == 4:
+                fit[4][idx] += v
+            else:
+                fit[i][idx] = v
+    val, se, _, conv, it, nlev, dmin, dmax, rm = fit
     st = np.where(conv, _OK, _NOCONV)
     st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
     # the reported peak is the peak stage's: a column whose layers do not bracket it
@@ -712,9 +790,8 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     out["values"][np.ix_(r, keep)] = val[good][:, keep]
     out["stderr"][np.ix_(r, keep)] = se[good][:, keep]
     out["rmse"][r] = rm[good]
-    out["n"][r] = (wc[good] > 0).sum(-1)
+    out["n"][r] = nlev[good]
     # the range the model describes: the column it was fitted to
-    dmin, dmax = _fitted_range(zc, wc)
     out["depth_min"][r], out["depth_max"][r] = dmin[good], dmax[good]
     # a failed column: the layer parameters would be the window's extrapolations
     bad = rows[~good]

@@ -12,7 +12,7 @@ from ctdkit._validation import as_float_array
 from ctdkit.thermocline.descriptors import thermocline_depth
 from ctdkit.thermocline.rows import interp_rows, noise_level, sort_rows
 
-__all__ = ["STEP_RISE", "Guess", "guess_sorted", "initial_guess"]
+__all__ = ["EDGE_FRACTION", "STEP_RISE", "Guess", "guess_sorted", "initial_guess"]
 
 
 @dataclass(frozen=True)
@@ -46,6 +46,11 @@ class Guess:
         Depths of the gradient minima that separate the strongest step from a
         neighbouring step above / below it (a staircase) [m]; −inf / +inf when
         there is none.  The default fit window stops there (see :func:`fit_arrays`).
+    edge_top, edge_bottom : numpy.ndarray
+        Depths where the smoothed gradient, walking up / down from the peak, first
+        falls below :data:`EDGE_FRACTION` of the peak's height above the background
+        [m]: the outer edges of the thermocline, where the column fit starts its
+        layers (``z_top``/``z_bottom`` are the half-height points, for the peak).
     """
 
     z_max: FloatArray
@@ -61,6 +66,8 @@ class Guess:
     z_anchor: FloatArray
     step_top: FloatArray
     step_bottom: FloatArray
+    edge_top: FloatArray
+    edge_bottom: FloatArray
 
     def take(self, rows: np.ndarray) -> Guess:
         """The guess of some casts only (``rows``: indices or a mask)."""
@@ -71,6 +78,11 @@ class Guess:
 #: valley between it and the strongest step by this fraction of the strongest
 #: step's height above the background (and by 4 noise levels of the gradient).
 STEP_RISE = 0.2
+
+#: Fraction of the gradient peak's height (above the background) at which
+#: :attr:`Guess.edge_top`/``edge_bottom`` end the thermocline (the issue-13
+#: definition of the metalimnion: where the binned gradient exceeds 10 % of its peak).
+EDGE_FRACTION = 0.1
 
 
 def initial_guess(depth: ArrayLike, temperature: ArrayLike) -> Guess:
@@ -165,12 +177,8 @@ def guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
     p, zpk = _step_peak(zq, tq, fill, bg, dz)
     rows = np.arange(n)
     gmax = np.where(ok, fill[rows, p], np.nan)
-    with np.errstate(invalid="ignore"):
-        thr = bg + 0.5 * (gmax - bg)
-        low = ~(gs >= thr[:, None])  # NaN counts as low
-    up, dn = _nearest(low, p)
 
-    def crossing(k: np.ndarray, side: int) -> FloatArray:
+    def crossing(k: np.ndarray, side: int, thr: FloatArray) -> FloatArray:
         # linear interpolation of the threshold crossing between k and its neighbour
         kk = np.clip(k, 0, q - 1)
         kn = np.clip(kk - side, 0, q - 1)
@@ -180,17 +188,24 @@ def guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
         w = np.where(np.isfinite(w), w, 0.0)
         return zq[rows, kk] - side * w * dz
 
+    def edges(frac: float) -> tuple[np.ndarray, np.ndarray, FloatArray, FloatArray]:
+        # first levels above / below the peak where G falls below the threshold
+        with np.errstate(invalid="ignore"):
+            thr = bg + frac * (gmax - bg)
+            up, dn = _nearest(~(gs >= thr[:, None]), p)  # NaN counts as low
+        top = np.where(up >= 0, crossing(up, -1, thr), zlo)
+        bot = np.where(dn < q, crossing(dn, 1, thr), zhi)
+        return up, dn, np.minimum(top, zmax - 0.5 * dz), np.maximum(bot, zmax + 0.5 * dz)
+
     zmax = zq[rows, p]
+    up, dn, ztop, zbot = edges(0.5)
+    _, _, etop, ebot = edges(EDGE_FRACTION)
     noise = (
         noise_level(ts, np.isfinite(ts).astype(np.float64))
         if ts.shape[-1] > 2
         else np.full(n, np.nan)
     )
     step_top, step_bottom = _step_edges(zq, gs, noise, up, dn, gmax, bg, dz)
-    ztop = np.where(up >= 0, crossing(up, -1), zlo)
-    zbot = np.where(dn < q, crossing(dn, 1), zhi)
-    ztop = np.minimum(ztop, zmax - 0.5 * dz)
-    zbot = np.maximum(zbot, zmax + 0.5 * dz)
     width = zbot - ztop
     with np.errstate(invalid="ignore"):
         above = np.isfinite(gs) & (zq < (ztop - 0.5 * width)[:, None])
@@ -223,6 +238,8 @@ def guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
         z_anchor=zpk + nan,
         step_top=step_top,
         step_bottom=step_bottom,
+        edge_top=etop + nan,
+        edge_bottom=ebot + nan,
     )
 
 
