@@ -107,6 +107,29 @@ def test_a_column_fit_covers_the_range_it_describes():
     assert p["z_top"] < fit.model_params["z_max_gradient"] < p["z_bottom"]
 
 
+def test_a_layer_beyond_the_levels_is_not_reported():
+    # the cast ends at 21.75 m, inside a tanh thermocline centred at 20 m (h = 2 m): the
+    # column fit's bottom (measured 21.8 m) lies below the deepest level, so its deep
+    # layer holds no level and gradient_below is the arc's extrapolation (NaN); the mixed
+    # layer and the peak are measured, and the drawn model keeps its gradient_below
+    z = np.arange(0.0, 22.0, 0.25)
+    t = SigmoidProfile(z0=20.0, h=2.0, t0=20.0, g_mixed=0.0, g_deep=0.02, delta_t=5.0)
+    rng = np.random.default_rng(2)
+    fit = fit_thermocline(z, t.temperature(z) + rng.normal(0, 0.01, z.size))
+    p = fit.params
+    assert fit.success and fit.column
+    assert p["z_bottom"] > z[-1] and np.isnan(p["gradient_below"])
+    assert np.isnan(fit.stderr["gradient_below"])
+    assert np.isfinite(fit.model_params["gradient_below"])
+    assert p["surface_temperature"] == pytest.approx(20.0, abs=0.05)
+    assert abs(p["gradient_above"]) < 0.01
+    assert "gradient_below not reported (no level in that layer" in fit.message
+    # a whole cast of the same thermocline reports it (the test above: 0.02 °C/m)
+    z = np.arange(0.0, 80.0, 0.25)
+    whole = fit_thermocline(z, t.temperature(z))
+    assert whole.params["gradient_below"] == pytest.approx(0.02, abs=0.01)
+
+
 # the casts of the tuning set (docs/user/bench_real_casts.txt) that meet all four targets
 COLUMN_CASTS = [
     ("ctd/CTD-spiked-unfiltered.cnv.bz2", "temperature"),

@@ -80,6 +80,7 @@ def status_messages(fit: BatchFit) -> np.ndarray:
     o = fit.options
     need = min_levels(mdl, o.get("min_points"))
     out = np.empty(fit.status.shape, dtype=object)
+    bad = np.isnan(fit.values)
     for i in range(fit.status.size):
         st, cs = int(fit.status[i]), int(fit.column_status[i])
         msg = STATUS_MESSAGES[st].format(
@@ -92,6 +93,13 @@ def status_messages(fit: BatchFit) -> np.ndarray:
             rmse=float(fit.rmse[i]),
             max_rmse=o.get("max_rmse"),
         )
+        if cs == _OK:
+            gone = [k for j, k in enumerate(fit.names) if k in LAYER_PARAMS and bad[i, j]]
+            if gone:
+                msg += (
+                    f"; the levels end inside the thermocline: {', '.join(gone)} not "
+                    "reported (no level in that layer: extrapolated, not measured)"
+                )
         if cs > 0:
             note = COLUMN_NOTES[cs].format(max_rmse=o.get("max_rmse"))
             msg += (
@@ -622,6 +630,8 @@ LAYER_PARAMS = (
     "gradient_mixed",
     "gradient_deep",
 )
+#: The layer parameters of the mixed layer (above ``z_top``); the others are the deep layer's.
+_ABOVE = ("surface_temperature", "gradient_above", "gradient_mixed")
 
 
 def _gather(zs, ts, ws, inwin):
@@ -797,6 +807,15 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     bad = rows[~good]
     out["values"][np.ix_(bad, layer)] = np.nan
     out["stderr"][np.ix_(bad, layer)] = np.nan
+    # a layer beyond the levels fitted (the cast ends inside the thermocline): its
+    # parameters are the thermocline's extrapolation, not measured (the drawn model keeps them)
+    with np.errstate(invalid="ignore"):
+        beyond = (val[good, i_t] < dmin[good] - 1e-6, val[good, i_b] > dmax[good] + 1e-6)
+    for side, names_ in ((0, _ABOVE), (1, tuple(k for k in LAYER_PARAMS if k not in _ABOVE))):
+        cols = [i for i, k in enumerate(names) if k in names_]
+        thin = r[beyond[side]]
+        out["values"][np.ix_(thin, cols)] = np.nan
+        out["stderr"][np.ix_(thin, cols)] = np.nan
     # described range: the surface (shallowest level) to z_bottom + (z_bottom - z_top)
     vt, vb = val[good, i_t], val[good, i_b]
     out["rmse_column"][r] = _binned_rmse(
