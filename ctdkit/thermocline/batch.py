@@ -11,7 +11,7 @@ import numpy as np
 from ctdkit._typing import ArrayLike, FloatArray
 from ctdkit._validation import as_float_array, check_choice, check_positive
 from ctdkit.thermocline.cubic import cubic_fit, cubic_max_gradient, vertex_stderr
-from ctdkit.thermocline.guess import Guess, guess_sorted
+from ctdkit.thermocline.guess import EDGE_FRACTION, Guess, guess_sorted
 from ctdkit.thermocline.models import ModelName, ThermoclineModel, get_model, param_names
 from ctdkit.thermocline.rows import sort_rows
 from ctdkit.thermocline.solver import LOSSES, Loss, has_peak, hold_peak, nonlinear_fit, width_pairs
@@ -616,8 +616,10 @@ COLUMN_HOLD = 0.05
 #: :func:`_column_stage`).
 COLUMN_EXTEND = 2
 #: Width pairs of ``starts`` the column stage tries (None: all; its start is the peak fit's peak
-#: with the data's half-height widths).
-COLUMN_STARTS = None
+#: with the data's half-height widths, and the data's 10 % edges are a second start): the
+#: first five (the cost of the column stage on the tanh benchmark casts 0.6 -> 0.15 s per
+#: 1000, the tuning table's column figures within two profiles of all 25).
+COLUMN_STARTS = 5
 #: Parameters the two-stage fit takes from the peak (window) stage; all others come
 #: from the column stage.
 PEAK_STAGE = ("z_max_gradient", "max_gradient")
@@ -720,6 +722,23 @@ def _column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held):
     return (*best, (wc > 0).sum(-1), dmin, dmax, rm)
 
 
+def _column_status(mdl, names, fit, zm, lm, max_rmse):
+    """Status codes of column fits (``fit`` from :func:`_column_fit`; ``zm``: reported peaks)."""
+    val, conv, rm = fit[0], fit[3], fit[8]
+    i_t, i_b = names.index("z_top"), names.index("z_bottom")
+    st = np.where(conv, _OK, _NOCONV)
+    st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
+    # the reported peak is the peak stage's: a column whose layers do not bracket it
+    # (a sigmoid's free centre can leave it) describes another thermocline
+    with np.errstate(invalid="ignore"):
+        brackets = (val[:, i_t] < zm) & (zm < val[:, i_b])
+    st = np.where((st == _OK) & ~brackets, _NOPEAK, st)
+    if max_rmse is not None and lm["loss"] == "linear":
+        with np.errstate(invalid="ignore"):
+            st = np.where((st == _OK) & (rm > max_rmse), _POOR, st)
+    return st
+
+
 def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restart, max_rmse):
     """Fit the model to the whole column of the casts ``rows`` whose peak fit succeeded.
 
@@ -732,10 +751,14 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     data's half-height widths (with every width pair of ``starts``) and the data's
     thermocline edges (:func:`_edge_guess`, one start); the lower cost wins.
     Where the range the fit describes, down to ``z_bottom + (z_bottom - z_top)``,
-    reaches below the levels it was fitted to (and the cast goes deeper), the column
-    is extended to :data:`COLUMN_SPAN` of the column fit's own thicknesses below its
-    bottom and refitted, up to :data:`COLUMN_EXTEND` times: the described range is
-    not an extrapolation.
+    reaches below the levels it was fitted to, or where its "deep layer" is still
+    thermocline (``gradient_below`` above :data:`EDGE_FRACTION` of its own peak), and
+    the cast goes deeper, the column is extended (to :data:`COLUMN_SPAN` of the column
+    fit's own thicknesses below its bottom, and at least :data:`COLUMN_PAD` m below the
+    last column) and refitted, up to :data:`COLUMN_EXTEND` times; a longer column that
+    no longer fits (status not 0) keeps the shorter one.  A layer that holds no level
+    (the column's ``z_bottom`` below its deepest level, or ``z_top`` above its
+    shallowest) reports no parameters.
     Where the column fit succeeds its parameters replace those of the peak fit except
     :data:`PEAK_STAGE`.
     """
@@ -751,16 +774,25 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     if mdl.peak_is_max:
         held = (np.minimum(zt, centre - COLUMN_HOLD), np.maximum(zb, centre + COLUMN_HOLD))
     fit = list(_column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held))
+    st = _column_status(mdl, names, fit, zm, lm, max_rmse)
     val, dmax = fit[0], fit[7]
+    i_g = names.index("max_gradient")
+    i_d = next(i for i, k in enumerate(names) if k in ("gradient_below", "gradient_deep"))
     for _ in range(COLUMN_EXTEND):
         vt, vb = val[:, i_t], val[:, i_b]
         with np.errstate(invalid="ignore"):
-            short = fit[3] & (vb + (vb - vt) > dmax + g.spacing) & (zhi > dmax + g.spacing)
+            # the described range below the levels, or a "deep layer" that is still
+            # thermocline (its gradient above EDGE_FRACTION of the peak)
+            short = (vb + (vb - vt) > dmax + g.spacing) | (
+                val[:, i_d] > EDGE_FRACTION * val[:, i_g]
+            )
+            short &= (st == _OK) & (zhi > dmax + g.spacing)
         idx = np.flatnonzero(short)
         if not idx.size:
             break
         thick = np.maximum(vb[idx] - vt[idx], np.maximum(2 * g.spacing[idx], 1.0))
-        hi[idx] = np.minimum(zhi[idx], vb[idx] + np.maximum(COLUMN_SPAN * thick, COLUMN_PAD))
+        deeper = np.maximum(vb[idx] + COLUMN_SPAN * thick, dmax[idx]) + COLUMN_PAD
+        hi[idx] = np.minimum(zhi[idx], deeper)
         part = _column_fit(
             mdl,
             zs[idx],
@@ -774,22 +806,14 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
             restart,
             None if held is None else (held[0][idx], held[1][idx]),
         )
+        fit[4][idx] += part[4]
+        # a longer column that no longer fits keeps the shorter one
+        take = _column_status(mdl, names, part, zm[idx], lm, max_rmse) == _OK
         for i, v in enumerate(part):
-            if i == 4:
-                fit[4][idx] += v
-            else:
-                fit[i][idx] = v
+            if i != 4:
+                fit[i][idx[take]] = v[take]
+        hi[idx[~take]] = dmax[idx[~take]]  # no further extension of those
     val, se, _, conv, it, nlev, dmin, dmax, rm = fit
-    st = np.where(conv, _OK, _NOCONV)
-    st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
-    # the reported peak is the peak stage's: a column whose layers do not bracket it
-    # (a sigmoid's free centre can leave it) describes another thermocline
-    with np.errstate(invalid="ignore"):
-        brackets = (val[:, i_t] < zm) & (zm < val[:, i_b])
-    st = np.where((st == _OK) & ~brackets, _NOPEAK, st)
-    if max_rmse is not None and lm["loss"] == "linear":
-        with np.errstate(invalid="ignore"):
-            st = np.where((st == _OK) & (rm > max_rmse), _POOR, st)
     out["column_status"][rows] = st
     out["n_iter"][rows] += it
     good = st == _OK
