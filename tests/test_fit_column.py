@@ -176,7 +176,7 @@ def test_real_casts_column_targets(shared_data, rel, variable):
 
 def test_real_lake_days_column_targets(shared_data):
     # Sparkling Lake, 200 days of a 20-level chain: the share of the fitted days that meet
-    # all four column targets (measured 131 of 170; the others are mostly curved
+    # all four column targets (measured 132 of 170; the others are mostly curved
     # hypolimnia that the linear deep layer cannot follow)
     lake = _read(shared_data, "lake/Sparkling.daily.wtr")
     days = range(0, 200, 4)

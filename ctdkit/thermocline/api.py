@@ -30,6 +30,7 @@ from ctdkit.profile import (
     vertical_dim,
 )
 from ctdkit.thermocline.batch import (
+    PEAK_STAGE,
     fit_arrays,
     status_messages,
     succeeded,
@@ -297,13 +298,29 @@ class ThermoclineFit:
 
         Each parameter ``p`` has ``p_stderr`` beside it, plus ``rmse``, ``n``,
         ``success`` and ``message``; CF-style units and long names; the model
-        and fit options in ``attrs``.
+        and fit options in ``attrs``.  Each parameter's ``fit_stage`` attribute says
+        which stage of the two-stage fit it comes from (:data:`PEAK_STAGE`).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from ctdkit.analytic import SigmoidProfile
+        >>> z = np.arange(0.0, 60.0, 0.5)
+        >>> ds = fit_thermocline(z, SigmoidProfile(z0=20.0, h=2.0).temperature(z)).to_dataset()
+        >>> ds["max_gradient"].attrs["fit_stage"]
+        'peak (window) stage'
         """
         dims: tuple[str, ...] = (CAST_DIM,) if self.is_batch else ()
         data: dict[str, Any] = {}
         for k, v in self.params.items():
             units = _UNITS.get(k, "degree_Celsius m-1")
             attrs = {"long_name": _LONG.get(k, k), "units": units}
+            if self.attrs.get("column", True) and self.model != "three-parameter":
+                attrs["fit_stage"] = (
+                    "peak (window) stage"
+                    if k in PEAK_STAGE
+                    else "column stage where the column fit succeeded, else the peak window"
+                )
             data[k] = (dims, np.asarray(v, dtype=np.float64), attrs)
             data[f"{k}_stderr"] = (
                 dims,

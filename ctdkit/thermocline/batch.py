@@ -697,10 +697,10 @@ def _edge_guess(g: Guess, centre: FloatArray) -> Guess:
 def _column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held):
     """The lowest-cost fit over ``[zlo, hi]`` of the starts of each guess of ``guesses``.
 
-    The first guess gets every width pair of ``starts`` (those after the first only
-    where its first fit leaves residuals above ``restart`` noise levels); the others
-    one start each.  Returns values, errors, RSS, status, iterations, the number of
-    levels and the depth range of the levels fitted.
+    The first guess gets the first :data:`COLUMN_STARTS` width pairs of ``starts``
+    (those after the first only where its first fit leaves residuals above ``restart``
+    noise levels); the others one start each.  Returns values, errors, RSS, status,
+    iterations, the number of levels, the depth range of the levels fitted and the RMSE.
     """
     with np.errstate(invalid="ignore"):
         inwin = (ws > 0) & (zs >= zlo[:, None]) & (zs <= hi[:, None])
@@ -748,7 +748,7 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     the peak fit's peak; for a model whose peak parameter is the maximum-gradient
     depth, ``peak_is_max``; a sigmoid starts there), so the drawn model's own peak
     (``model_values``) may differ from the reported one.  Two guesses start it: the
-    data's half-height widths (with every width pair of ``starts``) and the data's
+    data's half-height widths (:data:`COLUMN_STARTS` width pairs of ``starts``) and the data's
     thermocline edges (:func:`_edge_guess`, one start); the lower cost wins.
     Where the range the fit describes, down to ``z_bottom + (z_bottom - z_top)``,
     reaches below the levels it was fitted to, or where its "deep layer" is still
@@ -778,6 +778,7 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     val, dmax = fit[0], fit[7]
     i_g = names.index("max_gradient")
     i_d = next(i for i, k in enumerate(names) if k in ("gradient_below", "gradient_deep"))
+    stop = np.zeros(rows.size, dtype=bool)  # an extension that did not fit: not again
     for _ in range(COLUMN_EXTEND):
         vt, vb = val[:, i_t], val[:, i_b]
         with np.errstate(invalid="ignore"):
@@ -786,7 +787,7 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
             short = (vb + (vb - vt) > dmax + g.spacing) | (
                 val[:, i_d] > EDGE_FRACTION * val[:, i_g]
             )
-            short &= (st == _OK) & (zhi > dmax + g.spacing)
+            short &= (st == _OK) & (zhi > dmax + g.spacing) & ~stop
         idx = np.flatnonzero(short)
         if not idx.size:
             break
@@ -812,7 +813,7 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
         for i, v in enumerate(part):
             if i != 4:
                 fit[i][idx[take]] = v[take]
-        hi[idx[~take]] = dmax[idx[~take]]  # no further extension of those
+        stop[idx[~take]] = True
     val, se, _, conv, it, nlev, dmin, dmax, rm = fit
     out["column_status"][rows] = st
     out["n_iter"][rows] += it
