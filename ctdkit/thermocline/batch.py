@@ -617,8 +617,9 @@ COLUMN_HOLD = 0.05
 COLUMN_EXTEND = 2
 #: Width pairs of ``starts`` the column stage tries (None: all; its start is the peak fit's peak
 #: with the data's half-height widths, and the data's 10 % edges are a second start): the
-#: first five (the cost of the column stage on the tanh benchmark casts 0.6 -> 0.15 s per
-#: 1000, the tuning table's column figures within two profiles of all 25).
+#: first five (the guessed upper width with the lower one scaled by each factor; the cost
+#: of the column stage on the tanh benchmark casts 0.6 -> 0.15 s per 1000, the tuning
+#: table's column figures within two profiles of all 25).
 COLUMN_STARTS = 5
 #: Parameters the two-stage fit takes from the peak (window) stage; all others come
 #: from the column stage.
