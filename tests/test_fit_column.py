@@ -73,11 +73,81 @@ def test_column_fit_of_a_thermocline_between_linear_layers():
     # rmse_column compares 1 m bin means with the model at their mean depth: the curvature
     # of T inside a bin of the 2 m-thick step adds a few hundredths
     assert fit.rmse_column < 0.1 and fit.rmse < 0.05
-    # the drawn model peaks where the reported peak is (held within 0.05 m)
+    # the drawn model peaks where the reported peak is (held in the peak fit's thermocline;
+    # on a smooth cast the column's free optimum is there)
     assert fit.model_params["z_max_gradient"] == pytest.approx(p["z_max_gradient"], abs=0.05)
     # column=False: the one-stage window fit, whose layers are local
     win = fit_thermocline(z, t.temperature(z), column=False)
     assert win.depth_range[0] > 0.0 and not win.column
+
+
+def test_a_column_fit_covers_the_range_it_describes():
+    # a broad metalimnion (8 °C over ~40 m) with a sharp 1.5 °C step at 62 m, an
+    # isothermal mixed layer and a curved deep layer.  The peak fit's thermocline is the
+    # step's (~1.5 m), so the first column reaches 73 m only, while the column fit's
+    # layers end at ~46 and ~69 m: its described range (to z_bottom + (z_bottom - z_top),
+    # ~92 m) would be an extrapolation (measured rmse_column 0.65 °C, gradient_below
+    # 0.15 °C/m).  Extended and refitted it covers it: measured rmse_column 0.18 °C,
+    # z_top 44.1 m, z_bottom 73.6 m (the 10 % edges of the tanh: 38 / 84 m)
+    z = np.arange(0.0, 250.0, 0.5)
+    rng = np.random.default_rng(3)
+    t = 26 - 4 * (1 + np.tanh((z - 60) / 12)) - 0.75 * (1 + np.tanh((z - 62) / 0.6))
+    t = t - 2 * (1 - np.exp(-np.maximum(z - 100, 0) / 60)) + rng.normal(0, 0.005, z.size)
+    fit = fit_thermocline(z, t)
+    p = fit.params
+    assert fit.success and fit.column, fit.message
+    lo, hi = fit.depth_range
+    assert hi >= p["z_bottom"] + (p["z_bottom"] - p["z_top"])
+    assert fit.rmse_column < 0.25
+    assert p["surface_temperature"] == pytest.approx(26.0, abs=0.2)
+    assert abs(p["gradient_above"]) < 0.02 and abs(p["gradient_below"]) < 0.05
+    assert 38.0 < p["z_top"] < 48.0 and 70.0 < p["z_bottom"] < 84.0
+    # the peak is the step's (peak stage); the drawn model peaks inside the thermocline
+    assert p["z_max_gradient"] == pytest.approx(62.0, abs=1.0)
+    assert p["z_top"] < fit.model_params["z_max_gradient"] < p["z_bottom"]
+
+
+def test_a_deep_layer_that_is_still_thermocline_extends_the_column():
+    # a sharp 2 °C step at 5 m over a diffuse 5 °C thermocline centred at 9 m (h = 3 m)
+    # and a 0.05 °C/m deep layer (as ctd/ctd.cnv.gz): the peak fit's thermocline is the
+    # step's, so the first column ends at 15 m and its "deep layer" is the diffuse
+    # thermocline (measured gradient_below 0.22 °C/m, above 10 % of the peak).  Extended
+    # (to 49.5 m) and refitted: gradient_below 0.053, z_bottom 14.9 m, rmse_column 0.14 °C
+    z = np.arange(0.0, 60.0, 0.25)
+    rng = np.random.default_rng(4)
+    t = 15 - (1 + np.tanh((z - 5) / 0.4)) - 2.5 * (1 + np.tanh((z - 9) / 3.0))
+    t = t - 0.05 * np.maximum(z - 5, 0) + rng.normal(0, 0.005, z.size)
+    fit = fit_thermocline(z, t)
+    p = fit.params
+    assert fit.success and fit.column, fit.message
+    assert p["gradient_below"] == pytest.approx(0.05, abs=0.02)
+    assert abs(p["gradient_above"]) < 0.06  # the diffuse tanh reaches the surface
+    assert p["z_bottom"] > 13.0 and fit.depth_range[1] > 40.0
+    assert fit.rmse_column < 0.2
+    assert p["z_max_gradient"] == pytest.approx(5.0, abs=0.5)
+
+
+def test_a_layer_beyond_the_levels_is_not_reported():
+    # the cast ends at 21.75 m, inside a tanh thermocline centred at 20 m (h = 2 m): the
+    # column fit's bottom (measured 21.8 m) lies below the deepest level, so its deep
+    # layer holds no level and gradient_below is the arc's extrapolation (NaN); the mixed
+    # layer and the peak are measured, and the drawn model keeps its gradient_below
+    z = np.arange(0.0, 22.0, 0.25)
+    t = SigmoidProfile(z0=20.0, h=2.0, t0=20.0, g_mixed=0.0, g_deep=0.02, delta_t=5.0)
+    rng = np.random.default_rng(2)
+    fit = fit_thermocline(z, t.temperature(z) + rng.normal(0, 0.01, z.size))
+    p = fit.params
+    assert fit.success and fit.column
+    assert p["z_bottom"] > z[-1] and np.isnan(p["gradient_below"])
+    assert np.isnan(fit.stderr["gradient_below"])
+    assert np.isfinite(fit.model_params["gradient_below"])
+    assert p["surface_temperature"] == pytest.approx(20.0, abs=0.05)
+    assert abs(p["gradient_above"]) < 0.01
+    assert "gradient_below not reported (no level in that layer" in fit.message
+    # a whole cast of the same thermocline reports it (the test above: 0.02 °C/m)
+    z = np.arange(0.0, 80.0, 0.25)
+    whole = fit_thermocline(z, t.temperature(z))
+    assert whole.params["gradient_below"] == pytest.approx(0.02, abs=0.01)
 
 
 # the casts of the tuning set (docs/user/bench_real_casts.txt) that meet all four targets
@@ -85,6 +155,8 @@ COLUMN_CASTS = [
     ("ctd/CTD-spiked-unfiltered.cnv.bz2", "temperature"),
     ("ctd/small.cnv.bz2", "temperature"),
     ("glider/p5420304.nc", "temperature"),
+    ("ctd/ctd.cnv.gz", "temperature"),
+    ("ctd/BED0302.CNV", "temperature"),
 ]
 
 
@@ -104,7 +176,7 @@ def test_real_casts_column_targets(shared_data, rel, variable):
 
 def test_real_lake_days_column_targets(shared_data):
     # Sparkling Lake, 200 days of a 20-level chain: the share of the fitted days that meet
-    # all four column targets (measured 131 of 170; the others are mostly curved
+    # all four column targets (measured 132 of 170; the others are mostly curved
     # hypolimnia that the linear deep layer cannot follow)
     lake = _read(shared_data, "lake/Sparkling.daily.wtr")
     days = range(0, 200, 4)
@@ -124,13 +196,39 @@ def test_real_lake_days_column_targets(shared_data):
     assert fit.success.sum() >= 40 and good >= 0.7 * fit.column.sum(), (good, fit.column.sum())
 
 
-def test_a_failed_column_reports_no_layer_parameters(shared_data):
-    # dPIRX010: a staircase whose column no six-parameter profile describes (RMSE > 0.5)
-    fit = fit_thermocline(_read(shared_data, "ctd/dPIRX010.cnv"), variable="temperature_2")
+def test_a_failed_column_reports_no_layer_parameters():
+    # a cold surface layer over a warm one (T rises by 4 °C at 8 m) above the thermocline:
+    # no six-parameter profile (linear mixed layer) describes that column (RMSE > 0.5 °C)
+    z = np.arange(0.0, 120.0, 0.5)
+    t = 20 + 2 * (1 + np.tanh((z - 8) / 1.0)) - 6 * (1 + np.tanh((z - 20) / 1.5))
+    fit = fit_thermocline(z, t)
     assert fit.success and not fit.column
     assert np.isnan(fit.params["surface_temperature"]) and np.isnan(fit.params["gradient_above"])
     assert fit.params["z_top"] < fit.params["z_max_gradient"] < fit.params["z_bottom"]
+    assert fit.params["z_max_gradient"] == pytest.approx(20.0, abs=0.1)
     assert "the column fit failed (poor fit" in fit.message
+
+
+def test_a_sharp_step_inside_a_wide_metalimnion(shared_data):
+    # dPIRX010 (secondary sensor): a 1.2 °C/m step at 69 m inside a metalimnion of
+    # 0.2-0.4 °C/m from 40 to 95 m.  With the column's peak held at the step (0.05 m)
+    # no profile fitted it (RMSE > 0.5 °C: no layer parameters); held inside the peak
+    # fit's thermocline the column is fitted (measured rmse_column 0.47 °C, z_top 52 m,
+    # z_bottom 72 m: wider than the step's 65-70 m, narrower than the metalimnion, so
+    # the column targets are still missed) and the reported peak stays the step's
+    ds = _read(shared_data, "ctd/dPIRX010.cnv")
+    fit = fit_thermocline(ds, variable="temperature_2")
+    d = _down(ds)
+    ref = reference(d["depth"].values, d["temperature_2"].values)
+    p = fit.params
+    assert fit.success and fit.column, fit.message
+    assert abs(p["z_max_gradient"] - ref["peak"]) <= 1.0
+    assert p["z_top"] < 60.0 and p["z_bottom"] > 71.0
+    assert fit.rmse_column <= 0.5
+    assert abs(p["surface_temperature"] - ref["t_mixed"]) < 2.0  # measured 1.8: a warm skin
+    # its extension to the described range (to 92 m) does not fit (RMSE > 0.5 °C): the
+    # shorter column (to 79.5 m) is kept
+    assert fit.depth_range[1] > 75.0
 
 
 # -------------------------------------------------------------------- 2. every sampling

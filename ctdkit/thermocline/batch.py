@@ -11,7 +11,7 @@ import numpy as np
 from ctdkit._typing import ArrayLike, FloatArray
 from ctdkit._validation import as_float_array, check_choice, check_positive
 from ctdkit.thermocline.cubic import cubic_fit, cubic_max_gradient, vertex_stderr
-from ctdkit.thermocline.guess import Guess, guess_sorted
+from ctdkit.thermocline.guess import EDGE_FRACTION, Guess, guess_sorted
 from ctdkit.thermocline.models import ModelName, ThermoclineModel, get_model, param_names
 from ctdkit.thermocline.rows import sort_rows
 from ctdkit.thermocline.solver import LOSSES, Loss, has_peak, hold_peak, nonlinear_fit, width_pairs
@@ -80,6 +80,7 @@ def status_messages(fit: BatchFit) -> np.ndarray:
     o = fit.options
     need = min_levels(mdl, o.get("min_points"))
     out = np.empty(fit.status.shape, dtype=object)
+    bad = np.isnan(fit.values)
     for i in range(fit.status.size):
         st, cs = int(fit.status[i]), int(fit.column_status[i])
         msg = STATUS_MESSAGES[st].format(
@@ -92,6 +93,13 @@ def status_messages(fit: BatchFit) -> np.ndarray:
             rmse=float(fit.rmse[i]),
             max_rmse=o.get("max_rmse"),
         )
+        if cs == _OK:
+            gone = [k for j, k in enumerate(fit.names) if k in LAYER_PARAMS and bad[i, j]]
+            if gone:
+                msg += (
+                    f"; the levels end inside the thermocline: {', '.join(gone)} not "
+                    "reported (no level in that layer: extrapolated, not measured)"
+                )
         if cs > 0:
             note = COLUMN_NOTES[cs].format(max_rmse=o.get("max_rmse"))
             msg += (
@@ -599,12 +607,20 @@ def _fit_block(
 COLUMN_SPAN = 3.0
 #: Least depth [m] the column fit reaches below the thermocline bottom.
 COLUMN_PAD = 10.0
-#: Half-width [m] of the interval in which the column fit holds its peak (around the
-#: peak fit's ``z_max_gradient``): the drawn model peaks where the reported peak is.
+#: Least half-width [m] of the interval in which the column fit holds its peak (around
+#: the peak fit's ``z_max_gradient``); the interval is the peak fit's thermocline
+#: ``[z_top, z_bottom]`` when wider: a sharp step inside a wide metalimnion sets the
+#: reported peak (:data:`PEAK_STAGE`), not the shape of the column.
 COLUMN_HOLD = 0.05
+#: Times the column stage extends its column to cover the range it describes (see
+#: :func:`_column_stage`).
+COLUMN_EXTEND = 2
 #: Width pairs of ``starts`` the column stage tries (None: all; its start is the peak fit's peak
-#: with the data's half-height widths).
-COLUMN_STARTS = None
+#: with the data's half-height widths, and the data's 10 % edges are a second start): the
+#: first five (the guessed upper width with the lower one scaled by each factor; the cost
+#: of the column stage on the tanh benchmark casts 0.6 -> 0.15 s per 1000, the tuning
+#: table's column figures within two profiles of all 25).
+COLUMN_STARTS = 5
 #: Parameters the two-stage fit takes from the peak (window) stage; all others come
 #: from the column stage.
 PEAK_STAGE = ("z_max_gradient", "max_gradient")
@@ -617,6 +633,8 @@ LAYER_PARAMS = (
     "gradient_mixed",
     "gradient_deep",
 )
+#: The layer parameters of the mixed layer (above ``z_top``); the others are the deep layer's.
+_ABOVE = ("surface_temperature", "gradient_above", "gradient_mixed")
 
 
 def _gather(zs, ts, ws, inwin):
@@ -663,35 +681,52 @@ def _binned_rmse(mdl, pub, zs, ts, lo, hi):
         return np.sqrt(d2.sum(-1) / np.maximum(use.sum(-1), 1)) + np.where(use.any(-1), 0, np.nan)
 
 
-def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restart, max_rmse):
-    """Fit the model to the whole column of the casts ``rows`` whose peak fit succeeded.
+def _edge_guess(g: Guess, centre: FloatArray) -> Guess:
+    """The guess whose half-height points put the model's thermocline ends at the data's edges.
 
-    The column runs from the shallowest level to :data:`COLUMN_SPAN` thermocline
-    thicknesses (at least :data:`COLUMN_PAD` m) below the peak fit's bottom; the peak
-    is held within :data:`COLUMN_HOLD` of the peak fit's (for a model whose peak
-    parameter is the maximum-gradient depth, ``peak_is_max``; a sigmoid starts there).
-    Where the column fit succeeds its parameters replace those of the peak fit except
-    :data:`PEAK_STAGE`.
+    ``Guess.edge_top``/``edge_bottom`` (:data:`EDGE_FRACTION` of the peak) are where a
+    parabolic arc of the six-parameter model ends; its half height is at
+    ``1/sqrt(2)`` of the arc from the peak (as :meth:`SixParameterModel.guess` assumes).
     """
-    names = param_names(mdl)
-    i_t, i_b, i_m = (names.index(k) for k in ("z_top", "z_bottom", "z_max_gradient"))
-    peak = out["values"][rows]
-    zt, zb, zm = peak[:, i_t], peak[:, i_b], peak[:, i_m]
-    thick = np.maximum(zb - zt, np.maximum(2 * g.spacing, 1.0))
-    hi = np.minimum(zhi, zb + np.maximum(COLUMN_SPAN * thick, COLUMN_PAD))
+    et = np.minimum(g.edge_top, centre - 0.5 * g.spacing)
+    eb = np.maximum(g.edge_bottom, centre + 0.5 * g.spacing)
+    top = centre - (centre - et) / np.sqrt(2.0)
+    bottom = centre + (eb - centre) / np.sqrt(2.0)
+    return Guess(**{**g.__dict__, "z_max": centre, "z_top": top, "z_bottom": bottom})
+
+
+def _column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held):
+    """The lowest-cost fit over ``[zlo, hi]`` of the starts of each guess of ``guesses``.
+
+    The first guess gets the first :data:`COLUMN_STARTS` width pairs of ``starts``
+    (those after the first only where its first fit leaves residuals above ``restart``
+    noise levels); the others one start each.  Returns values, errors, RSS, status,
+    iterations, the number of levels, the depth range of the levels fitted and the RMSE.
+    """
     with np.errstate(invalid="ignore"):
         inwin = (ws > 0) & (zs >= zlo[:, None]) & (zs <= hi[:, None])
     zc, tc, wc, _ = _gather(zs, ts, ws, inwin)
-    held = None
-    if mdl.peak_index is not None:
-        centre = np.where(np.isfinite(zm), zm, g.z_max)
-        g = Guess(**{**g.__dict__, "z_max": centre})
-        if mdl.peak_is_max:
-            held = (centre - COLUMN_HOLD, centre + COLUMN_HOLD)
-    val, se, rss, conv, it = nonlinear_fit(
-        mdl, zc, tc, wc, g, zlo, hi, lm, starts[:COLUMN_STARTS], restart, peak=held
-    )
-    rm = np.sqrt(rss / np.maximum(wc.sum(-1), 1e-300))
+    best = None
+    for k, g in enumerate(guesses):
+        sub = starts[:COLUMN_STARTS] if k == 0 else starts[:1]
+        fit = nonlinear_fit(mdl, zc, tc, wc, g, zlo, hi, lm, sub, restart, peak=held)
+        if best is None:
+            best = list(fit)
+            continue
+        with np.errstate(invalid="ignore"):
+            take = fit[3] & (~best[3] | (fit[2] < best[2]))
+        for i in range(4):
+            best[i][take] = fit[i][take]
+        best[4] = best[4] + fit[4]
+    dmin, dmax = _fitted_range(zc, wc)
+    rm = np.sqrt(best[2] / np.maximum(wc.sum(-1), 1e-300))
+    return (*best, (wc > 0).sum(-1), dmin, dmax, rm)
+
+
+def _column_status(mdl, names, fit, zm, lm, max_rmse):
+    """Status codes of column fits (``fit`` from :func:`_column_fit`; ``zm``: reported peaks)."""
+    val, conv, rm = fit[0], fit[3], fit[8]
+    i_t, i_b = names.index("z_top"), names.index("z_bottom")
     st = np.where(conv, _OK, _NOCONV)
     st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
     # the reported peak is the peak stage's: a column whose layers do not bracket it
@@ -702,6 +737,85 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     if max_rmse is not None and lm["loss"] == "linear":
         with np.errstate(invalid="ignore"):
             st = np.where((st == _OK) & (rm > max_rmse), _POOR, st)
+    return st
+
+
+def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restart, max_rmse):
+    """Fit the model to the whole column of the casts ``rows`` whose peak fit succeeded.
+
+    The column runs from the shallowest level to :data:`COLUMN_SPAN` thermocline
+    thicknesses (at least :data:`COLUMN_PAD` m) below the peak fit's bottom; the peak
+    is held inside the peak fit's thermocline (at least :data:`COLUMN_HOLD` around
+    the peak fit's peak; for a model whose peak parameter is the maximum-gradient
+    depth, ``peak_is_max``; a sigmoid starts there), so the drawn model's own peak
+    (``model_values``) may differ from the reported one.  Two guesses start it: the
+    data's half-height widths (:data:`COLUMN_STARTS` width pairs of ``starts``) and the data's
+    thermocline edges (:func:`_edge_guess`, one start); the lower cost wins.
+    Where the range the fit describes, down to ``z_bottom + (z_bottom - z_top)``,
+    reaches below the levels it was fitted to, or where its "deep layer" is still
+    thermocline (``gradient_below`` above :data:`EDGE_FRACTION` of its own peak), and
+    the cast goes deeper, the column is extended (to :data:`COLUMN_SPAN` of the column
+    fit's own thicknesses below its bottom, and at least :data:`COLUMN_PAD` m below the
+    last column) and refitted, up to :data:`COLUMN_EXTEND` times; a longer column that
+    no longer fits (status not 0) keeps the shorter one.  A layer that holds no level
+    (the column's ``z_bottom`` below its deepest level, or ``z_top`` above its
+    shallowest) reports no parameters.
+    Where the column fit succeeds its parameters replace those of the peak fit except
+    :data:`PEAK_STAGE`.
+    """
+    names = param_names(mdl)
+    i_t, i_b, i_m = (names.index(k) for k in ("z_top", "z_bottom", "z_max_gradient"))
+    peak = out["values"][rows]
+    zt, zb, zm = peak[:, i_t], peak[:, i_b], peak[:, i_m]
+    thick = np.maximum(zb - zt, np.maximum(2 * g.spacing, 1.0))
+    hi = np.minimum(zhi, zb + np.maximum(COLUMN_SPAN * thick, COLUMN_PAD))
+    centre = np.where(np.isfinite(zm), zm, g.z_max)
+    guesses = [Guess(**{**g.__dict__, "z_max": centre}), _edge_guess(g, centre)]
+    held = None
+    if mdl.peak_is_max:
+        held = (np.minimum(zt, centre - COLUMN_HOLD), np.maximum(zb, centre + COLUMN_HOLD))
+    fit = list(_column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held))
+    st = _column_status(mdl, names, fit, zm, lm, max_rmse)
+    val, dmax = fit[0], fit[7]
+    i_g = names.index("max_gradient")
+    i_d = next(i for i, k in enumerate(names) if k in ("gradient_below", "gradient_deep"))
+    stop = np.zeros(rows.size, dtype=bool)  # an extension that did not fit: not again
+    for _ in range(COLUMN_EXTEND):
+        vt, vb = val[:, i_t], val[:, i_b]
+        with np.errstate(invalid="ignore"):
+            # the described range below the levels, or a "deep layer" that is still
+            # thermocline (its gradient above EDGE_FRACTION of the peak)
+            short = (vb + (vb - vt) > dmax + g.spacing) | (
+                val[:, i_d] > EDGE_FRACTION * val[:, i_g]
+            )
+            short &= (st == _OK) & (zhi > dmax + g.spacing) & ~stop
+        idx = np.flatnonzero(short)
+        if not idx.size:
+            break
+        thick = np.maximum(vb[idx] - vt[idx], np.maximum(2 * g.spacing[idx], 1.0))
+        deeper = np.maximum(vb[idx] + COLUMN_SPAN * thick, dmax[idx]) + COLUMN_PAD
+        hi[idx] = np.minimum(zhi[idx], deeper)
+        part = _column_fit(
+            mdl,
+            zs[idx],
+            ts[idx],
+            ws[idx],
+            [x.take(idx) for x in guesses],
+            zlo[idx],
+            hi[idx],
+            lm,
+            starts,
+            restart,
+            None if held is None else (held[0][idx], held[1][idx]),
+        )
+        fit[4][idx] += part[4]
+        # a longer column that no longer fits keeps the shorter one
+        take = _column_status(mdl, names, part, zm[idx], lm, max_rmse) == _OK
+        for i, v in enumerate(part):
+            if i != 4:
+                fit[i][idx[take]] = v[take]
+        stop[idx[~take]] = True
+    val, se, _, conv, it, nlev, dmin, dmax, rm = fit
     out["column_status"][rows] = st
     out["n_iter"][rows] += it
     good = st == _OK
@@ -712,14 +826,22 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     out["values"][np.ix_(r, keep)] = val[good][:, keep]
     out["stderr"][np.ix_(r, keep)] = se[good][:, keep]
     out["rmse"][r] = rm[good]
-    out["n"][r] = (wc[good] > 0).sum(-1)
+    out["n"][r] = nlev[good]
     # the range the model describes: the column it was fitted to
-    dmin, dmax = _fitted_range(zc, wc)
     out["depth_min"][r], out["depth_max"][r] = dmin[good], dmax[good]
     # a failed column: the layer parameters would be the window's extrapolations
     bad = rows[~good]
     out["values"][np.ix_(bad, layer)] = np.nan
     out["stderr"][np.ix_(bad, layer)] = np.nan
+    # a layer beyond the levels fitted (the cast ends inside the thermocline): its
+    # parameters are the thermocline's extrapolation, not measured (the drawn model keeps them)
+    with np.errstate(invalid="ignore"):
+        beyond = (val[good, i_t] < dmin[good] - 1e-6, val[good, i_b] > dmax[good] + 1e-6)
+    for side, names_ in ((0, _ABOVE), (1, tuple(k for k in LAYER_PARAMS if k not in _ABOVE))):
+        cols = [i for i, k in enumerate(names) if k in names_]
+        thin = r[beyond[side]]
+        out["values"][np.ix_(thin, cols)] = np.nan
+        out["stderr"][np.ix_(thin, cols)] = np.nan
     # described range: the surface (shallowest level) to z_bottom + (z_bottom - z_top)
     vt, vb = val[good, i_t], val[good, i_b]
     out["rmse_column"][r] = _binned_rmse(
