@@ -812,6 +812,26 @@ def test_plot_function_returns_axes():
     plt.close("all")
 
 
+def test_plot_gradient_panel_of_a_dense_cast_shows_1m_bins():
+    # a 24 Hz-like cast (0.02 m levels, σ = 0.005 °C): first differences are ±0.35 °C/m
+    # of noise around the 0.2 °C/m peak (1/5 sech²); the panel draws the 1 m-binned
+    # gradient and its scale stays near the peak (the raw differences span ±1.3 °C/m)
+    import matplotlib.pyplot as plt
+
+    from ctdkit.plot import plot_thermocline_fit
+
+    rng = np.random.default_rng(3)
+    z = np.arange(0.0, 60.0, 0.02)
+    t = 20.0 - 1.0 * (1.0 + np.tanh((z - 30.0) / 5.0)) + rng.normal(0.0, 0.005, z.size)
+    fit = fit_thermocline(z, t)
+    axes = plot_thermocline_fit(z, t, fit)
+    lo, hi = axes[1].get_xlim()
+    assert 0.2 < hi < 0.25 and -0.05 < lo < 0.0, (lo, hi)
+    labels = [ln.get_label() for ln in axes[1].get_lines()]
+    assert "data, 1 m bins" in labels
+    plt.close("all")
+
+
 # ------------------------------------------------------------ starts, restarts, blocks
 def test_noise_estimate_and_adaptive_restart(shared_data):
     from ctdkit.thermocline.rows import noise_level as _noise

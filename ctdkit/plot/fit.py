@@ -17,6 +17,23 @@ _LAYERS = (
 )
 
 
+#: Median level spacing [m] below which the gradient panel shows the 1 m-binned gradient
+#: (the reference of ``rmse_column`` and of the column targets): the first differences
+#: of a 24 Hz cast are ±tens of °C/m of noise.
+DENSE_SPACING = 0.5
+
+
+def _data_gradient(z: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
+    """The data's gradient to draw: 1 m bins for a dense cast, else first differences."""
+    from ctdkit.gradient import bin_gradient, first_difference
+
+    if np.median(np.diff(z)) < DENSE_SPACING:
+        res, label = bin_gradient(z, t, 1.0), "data, 1 m bins"
+    else:
+        res, label = first_difference(z, t), "data"
+    return np.asarray(res.depth), np.asarray(res.gradient), label
+
+
 def plot_thermocline_fit(
     depth: Any,
     temperature: Any,
@@ -28,12 +45,13 @@ def plot_thermocline_fit(
     """Draw a cast with its fitted thermocline model (like thesis fig. 2.3 / 4.1).
 
     Left: the measured temperature and the fitted T(z); middle: the gradient
-    G = −dT/dz of the data and the model's gradient; right: the residuals
-    (data − model) of the levels the model describes.  The model is drawn over
-    the depths it was fitted to (``fit.depth_range``: the column, or the window
-    of the peak fit), not beyond.  The mixed layer, thermocline (``z_top`` …
-    ``z_bottom``) and deep layer are shaded and the depth of the maximum
-    gradient is marked.
+    G = −dT/dz of the data (of 1 m bins when the levels are closer than
+    :data:`DENSE_SPACING`, as ``rmse_column`` bins them) and the model's
+    gradient; right: the residuals (data − model) of the levels the model
+    describes.  The model is drawn over the depths it was fitted to
+    (``fit.depth_range``: the column, or the window of the peak fit), not
+    beyond.  The mixed layer, thermocline (``z_top`` … ``z_bottom``) and deep
+    layer are shaded and the depth of the maximum gradient is marked.
 
     Parameters
     ----------
@@ -98,10 +116,8 @@ def plot_thermocline_fit(
             ax.axhline(zm, color="crimson", lw=1, ls="--", label="max gradient")
     ax_t.plot(t, z, ".", ms=3, color="0.3", label="data")
     if z.size > 1:
-        dz = np.diff(z)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            g = -np.diff(t) / dz
-        ax_g.plot(g, 0.5 * (z[1:] + z[:-1]), ".", ms=3, color="0.3", label="data")
+        gz, g, glabel = _data_gradient(z, t)
+        ax_g.plot(g, gz, ".", ms=3, color="0.3", label=glabel)
     if fit.success:
         ax_t.plot(fit.predict(zz), zz, color="C0", lw=2, label=f"{fit.model} fit")
         ax_g.plot(fit.gradient(zz), zz, color="C0", lw=2, label=f"{fit.model} fit")
@@ -113,6 +129,14 @@ def plot_thermocline_fit(
     ax_g.set_xlabel("Gradient −dT/dz [°C/m]")
     ax_r.set_xlabel("Data − model [°C]")
     ax_t.set_ylim(zhi, zlo)
+    if z.size > 1 and np.isfinite(g).any():
+        # the panel spans the data's gradient and the model's, not a few extreme steps
+        lo, hi = np.nanpercentile(g, [0.5, 99.5])
+        if fit.success:
+            gm = fit.gradient(zz)
+            lo, hi = min(lo, np.nanmin(gm)), max(hi, np.nanmax(gm))
+        pad = 0.08 * max(hi - lo, 1e-3)
+        ax_g.set_xlim(lo - pad, hi + pad)
     ax_g.legend(loc="lower right", fontsize="small")
     if fit.success:
         msg = f"RMSE {fit.rmse:.3f} °C over {fit.n} levels"
