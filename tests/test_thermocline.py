@@ -841,6 +841,62 @@ def test_noise_estimate_and_adaptive_restart(shared_data):
     assert auto.rmse == every.rmse
 
 
+def _tanh_casts(n, rng):
+    """Tanh thermoclines between linear layers, 1 m grid, σ = 0.01 °C (not the model's shape)."""
+    z = np.arange(200.0)
+    prof = SigmoidProfile(
+        kind="tanh",
+        z0=rng.uniform(20, 150, n)[:, None],
+        h=rng.uniform(1.0, 8.0, n)[:, None],
+        t0=20.0,
+        delta_t=rng.uniform(2, 8, n)[:, None],
+        g_mixed=rng.uniform(0, 0.01, n)[:, None],
+        g_deep=rng.uniform(0, 0.03, n)[:, None],
+    )
+    return z, prof.temperature(z[None, :]) + rng.normal(0.0, 0.01, (n, z.size))
+
+
+def test_restart_policy_keeps_smooth_casts_of_another_shape_and_rescues_bad_first_fits():
+    from ctdkit.thermocline.solver import SHAPE, restart_cases
+
+    # tanh casts: the six-parameter fit misses the sech² gradient by 1.2-1.8 % of the drop
+    # (3-9 noise levels), yet 25 starts find the same optimum: most keep one start
+    # (measured 57 of 60), and the peaks are those of every start to 1e-3 m but on one cast
+    # (1.0 m apart; 25 starts lower its RMSE by 5 %, 0.063 -> 0.060 °C)
+    z, t = _tanh_casts(60, np.random.default_rng(3))
+    opts = dict(anchor=None, column=False)
+    one = fit_arrays(z, t, starts=(1.0,), **opts)
+    auto = fit_arrays(z, t, **opts)
+    every = fit_arrays(z, t, restart=None, **opts)
+    assert np.mean(auto.n_iter == one.n_iter) >= 0.9
+    i = auto.names.index("z_max_gradient")
+    assert (np.abs(auto.values[:, i] - every.values[:, i]) > 1e-3).sum() <= 1
+    # without the shape's misfit (SHAPE = 0: the noise test alone) nearly every cast restarts
+    g = initial_guess(z, t)
+    rss = (one.rmse**2) * z.size
+    theta = SIX.from_public(one.values[:, : len(SIX.params)])
+    w = np.ones_like(t)
+    zlo, zhi = np.zeros(60), np.full(60, 199.0)
+    cases = restart_cases(SIX, g, t, w, rss, theta, zlo, zhi, 2.0)
+    assert cases.sum() == (auto.n_iter != one.n_iter).sum() <= 0.2 * 60
+    assert (~(rss / z.size <= (2.0 * g.noise) ** 2)).mean() > 0.9
+    assert SHAPE == 0.015
+    # a cast whose cheap path is wrong is rescued: a six-parameter cast (seeded, σ = 0.01 °C)
+    # whose first start stops at 19.5 m, 2.1 m below the true peak, with 3.4 noise levels of
+    # RMSE (within the noise plus the shape's misfit) but 1.5 m from the binned maximum: it
+    # gets every start, fits to its noise and is not held
+    rng = np.random.default_rng(3)
+    zz, tt, pub = _random_six(500, rng)
+    noisy = (tt + rng.normal(0.0, 0.01, tt.shape))[:1]
+    zz = zz[:1] if np.ndim(zz) == 2 else zz
+    first = fit_arrays(zz, noisy, starts=(1.0,), anchor=None, column=False, min_delta_t=0.1)
+    fit = fit_arrays(zz, noisy, column=False, min_delta_t=0.1)
+    assert first.values[0, i] == pytest.approx(19.5, abs=0.05)
+    assert first.rmse[0] > 2.0 * initial_guess(zz, noisy).noise[0]
+    assert fit.status[0] == 0 and fit.values[0, i] == pytest.approx(pub[0, 5], abs=0.05)
+    assert fit.rmse[0] < 0.011
+
+
 def test_blocks_and_threads_do_not_change_the_result():
     rng = np.random.default_rng(11)
     z = np.arange(0.0, 100.0, 1.0)

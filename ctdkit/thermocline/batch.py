@@ -283,9 +283,14 @@ def fit_arrays(
         Run the further ``starts`` for a cast when the RMSE of its first fit
         exceeds ``restart`` times the noise of the cast (``Guess.noise``, all its
         levels; the fit window's when the cast has fewer than three)
-        (1.4826·median|Δ²T|/√6, robust to the thermocline itself); a smooth
-        cast that fits to its noise costs one start, a stepped or spiky one
-        gets every start.  ``None`` runs every start for every cast.
+        (1.4826·median|Δ²T|/√6, robust to the thermocline itself) and also
+        exceeds the noise plus the misfit of the model's shape
+        (:data:`~ctdkit.thermocline.solver.SHAPE` × the drop across the
+        thermocline, in quadrature) or its peak lies more
+        than one bin from the binned gradient maximum
+        (:func:`~ctdkit.thermocline.solver.restart_cases`): a smooth cast costs
+        one start whether or not the model's shape is the cast's, a stepped or
+        spiky one gets every start.  ``None`` runs every start for every cast.
     anchor : float or None, default 0.1
         When the fit of a cast leaves residuals above twice its noise (the
         model does not describe it: a staircase, a curved layer) and its peak is

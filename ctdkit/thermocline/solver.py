@@ -17,11 +17,13 @@ __all__ = [
     "HOLD",
     "LOSSES",
     "MISFIT",
+    "SHAPE",
     "STALL",
     "Loss",
     "has_peak",
     "hold_peak",
     "nonlinear_fit",
+    "restart_cases",
     "width_pairs",
 ]
 
@@ -370,6 +372,15 @@ CAST_LOOP = (
 #: last place of a sum over the levels), not the data.
 TIE = 1e-13
 
+#: Misfit of the six-parameter shape on a smooth thermocline of another shape, as a
+#: fraction of the temperature drop across it: a free fit whose RMSE is within the noise
+#: and this misfit (in quadrature) is not restarted (:func:`restart_cases`).  On the
+#: tanh/logistic benchmark casts the first fit's RMSE is 1.2-1.8 % of the drop (median 1.2 %)
+#: and 25 starts move 4 peaks of 4050 by more than 0.25 m; chosen on those and the tuning
+#: half of ``docs/user/bench_real_casts.txt`` (1 %: linear sum, one glider leg's peak RMSE
+#: doubled; 1.5 % in quadrature: the table unchanged).
+SHAPE = 0.015
+
 #: The model "fits to the noise" when its RMSE is at most this many noise levels.
 MISFIT = 2.0
 #: A held peak stays within this many bins (1 m, or the level spacing when coarser)
@@ -504,6 +515,37 @@ def _start_thetas(model, g: Guess, factors) -> FloatArray:
     return np.where(np.isfinite(theta0), theta0, 0.0)
 
 
+def restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak=None) -> np.ndarray:
+    r"""Casts whose first fit is bad enough to run the further starts (a boolean mask).
+
+    Every fit: the RMSE exceeds ``restart`` noise levels σ (:func:`_cast_noise`, from the
+    second differences of all the cast's levels).  A free fit (``peak`` None) also needs
+    one of
+
+    * the RMSE exceeds :math:`\sqrt{(\mathrm{restart}\,σ)^2 + (\mathrm{SHAPE}\,ΔT)^2}`:
+      the noise plus the misfit of the model's shape (:data:`SHAPE` of the drop ΔT across
+      the thermocline, ``Guess.delta_t``), added in quadrature;
+    * the fitted peak lies more than :data:`HOLD` bins from the binned gradient maximum
+      (``Guess.z_anchor``): the casts :func:`hold_peak` would otherwise hold.
+
+    A smooth thermocline of another shape than the model's (misfit ≈ 1.3 % of ΔT, peak by
+    the binned maximum) keeps its first optimum; a staircase's other step, a wrong width
+    or a peak away from the data's maximum is restarted.
+    """
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ms = cost / np.maximum(w.sum(-1), 1e-300)
+        lim = (restart * _cast_noise(g, t, w)) ** 2
+        bad = ~(ms <= lim)
+        if peak is None:
+            far = ~(ms <= lim + (SHAPE * g.delta_t) ** 2)
+            if model.peak_index is not None:
+                zk = theta[:, model.peak_index]
+                h = HOLD * np.maximum(g.spacing, 1.0)
+                far |= ~(np.abs(zk - np.clip(g.z_anchor, zlo, zhi)) <= h)
+            bad &= far
+    return bad
+
+
 def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None):
     """Multi-start Levenberg–Marquardt of the casts of a fit window; values, errors, RSS, status."""
     n = z.shape[0]
@@ -515,13 +557,13 @@ def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None)
         model, z, t, w, _start_thetas(model, g, starts[:1]), lo, hi, zlo, **opts
     )
     if len(starts) > 1:
-        # multi-start (one batch) for the casts whose first fit leaves residuals well above
-        # the noise of the data (restart=None: every cast)
+        # multi-start (one batch) for the casts whose first fit is bad (restart=None: every
+        # cast; restart_cases)
         again = np.arange(n)
         if restart is not None:
-            with np.errstate(invalid="ignore", divide="ignore"):
-                ms = cost / np.maximum(w.sum(-1), 1e-300)
-                again = np.flatnonzero(~(ms <= (restart * _cast_noise(g, t, w)) ** 2))
+            again = np.flatnonzero(
+                restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak)
+            )
         if again.size:
             k = len(starts) - 1
             sub = g.take(again)
