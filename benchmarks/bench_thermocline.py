@@ -161,6 +161,30 @@ def reference_scatter(peaks: dict[str, np.ndarray]) -> None:
         )
 
 
+def generator_floor(z, t, peak) -> None:
+    """What the generating family itself gets: the peak within 0.25 m at this noise.
+
+    The tanh casts of :func:`sigmoid_casts` fitted with the ``tanh`` model and the
+    logistic ones with ``logistic`` (peak stage, defaults): the share of peaks within
+    0.25 m that the noise leaves to a fit of the right shape.  Below 95 % the target
+    would be out of reach on this set; above it, the six-parameter figure is the bias
+    of its shape (parabolic gradient arcs) on a sech² gradient.
+    """
+    kind = np.where(np.arange(t.shape[0]) % 2 == 0, "tanh", "logistic")
+    for k in ("tanh", "logistic"):
+        m = kind == k
+        load = open("/proc/loadavg").read().split()[0]
+        c0 = time.process_time()
+        res = fit_arrays(z, t[m], model=k, column=False)
+        cpu = time.process_time() - c0
+        zm = res.values[:, res.names.index("z_max_gradient")]
+        print(
+            f"  floor: the generating family ({k} model on the {m.sum()} {k} casts, peak stage): "
+            f"{cpu:.2f} s CPU (load {load}); peaks within 0.25 m "
+            f"{np.mean(np.abs(zm - peak[m]) <= 0.25):.1%}"
+        )
+
+
 def _timed(z, t, kw):
     """Best of three wall times (the machine is shared) of fit_arrays(z, t, **kw)."""
     best = None
@@ -213,6 +237,8 @@ def bench_batch(n: int, data) -> None:
     fit_arrays(z, t[:50])  # warm-up (and numba compilation)
     for name, (z, t, peaks) in sets.items():
         print(f"\n{name}: {n} casts x {LEVELS} levels")
+        if "generator" in peaks and name.startswith("tanh"):
+            generator_floor(z, t, peaks["generator"])
         if "source peak" in peaks:
             reference_scatter(peaks)
             peaks = {k: v for k, v in peaks.items() if k != "binned maximum"}
