@@ -188,6 +188,10 @@ def test_table_6_2(everything, by_key):
     assert energy[0].verdict == "matched"
     assert [e.verdict for e in energy[1:]] == ["missed", "missed"]
     assert all("without noise" in e.why and "idle term" in e.why for e in energy)
+    # the chart's linear interpolation is computed (with --data) and carries its unit
+    assert all("interpolation of the T100 chart gives" in e.why and " J" in e.why for e in energy)
+    # the misses say, with numbers, why no curve consistent with the chart reaches them
+    assert all("No T100 curve consistent with the published chart" in e.why for e in energy[1:])
     # steady state: exactly 3 times the crossings for 3 times the frequency
     assert by_key["sec_6_7.steady_ratio_30_90"].ours == pytest.approx(3.0, abs=1e-12)
     assert by_key["sec_6_7.steady_ratio_10_30"].ours == pytest.approx(3.0, abs=1e-12)

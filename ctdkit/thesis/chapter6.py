@@ -655,7 +655,11 @@ def maf_energy(ctx: Context) -> StepResult:
     ]
     for p, n, c in zip(periods, noisy, clean, strict=True):
         tag = f"T{p:.0f}"
-        lin = "—" if n["linear_chart_J"] is None else f"{n['linear_chart_J']:.0f}"
+        lin = (
+            "— (not computed: the T100 chart is read from --data, ../shared/data/t100)"
+            if n["linear_chart_J"] is None
+            else f"{n['linear_chart_J']:.0f} J"
+        )
         values += [
             entry(
                 f"table_6_2.energy_{tag}",
