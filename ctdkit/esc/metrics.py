@@ -159,19 +159,32 @@ def first_lock(
 
 
 def fraction_within(
-    time: np.ndarray, z: np.ndarray, z_true: np.ndarray, since: float | None, tolerance: float = 1.0
+    time: np.ndarray,
+    z: np.ndarray,
+    z_true: np.ndarray,
+    since: float | None,
+    tolerance: float = 1.0,
+    where: np.ndarray | None = None,
 ) -> float | None:
     """Fraction of the samples from ``since`` [s] on with abs(z − z_true) ≤ ``tolerance`` [m].
 
-    None when ``since`` is None (never locked).
+    None when ``since`` is None (never locked) or no sample counts; ``where``
+    (boolean, one per sample) keeps only some samples (e.g. the time with a
+    well-defined truth, :func:`ctdkit.esc.recorded.truth_flags`).
 
     Examples
     --------
     >>> t = np.arange(10.0)
     >>> fraction_within(t, np.r_[[5.0] * 5, [0.2] * 5], np.zeros(10), 4.0)
     0.8333333333333334
+    >>> fraction_within(t, np.r_[[5.0] * 5, [0.2] * 5], np.zeros(10), 4.0, where=t != 4)
+    1.0
     """
     if since is None:
         return None
-    after = np.asarray(time) >= since
-    return float(np.mean(np.abs(np.asarray(z)[after] - np.asarray(z_true)[after]) <= tolerance))
+    keep = np.asarray(time) >= since
+    if where is not None:
+        keep &= np.asarray(where, dtype=bool)
+    if not keep.any():
+        return None
+    return float(np.mean(np.abs(np.asarray(z)[keep] - np.asarray(z_true)[keep]) <= tolerance))

@@ -21,6 +21,7 @@ estimate never settled.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -35,13 +36,16 @@ __all__ = [
     "SIGNIFICANT_FRACTION",
     "SURFACE_LAYER",
     "MAX_SPAN",
+    "AMBIGUITY",
     "NO_GRADIENT",
+    "TruthFlags",
     "convergence_note",
     "default_time_scale",
     "maxima",
     "recorded_config",
     "recorded_duration",
     "sensor_gradient_profile",
+    "truth_flags",
     "useful_range",
 ]
 
@@ -61,6 +65,9 @@ MIN_BOTTOM = 30.0
 ESC_TIME = 1500.0
 #: Largest gradient [°C/m] below which the water counts as unstratified (nothing to track).
 NO_GRADIENT = 1e-4
+#: Two maxima of the gradient more than 1 m apart and within this fraction of
+#: each other make the true max-gradient depth ambiguous (:func:`truth_flags`).
+AMBIGUITY = 0.1
 #: Longest default replay of a recorded T(z, t) [s]: longer records (a lake chain over
 #: months) are replayed faster than recorded (:func:`default_time_scale`).
 MAX_SPAN = 86400.0
@@ -309,4 +316,70 @@ def convergence_note(result: Any) -> str | None:
     return (
         f"the estimate settled at {zm:.2f} m, {abs(zm - m.z_true):.2f} m from the true maximum "
         f"at {m.z_true:.2f} m (tolerance 0.5 m)"
+    )
+
+
+@dataclass(frozen=True)
+class TruthFlags:
+    """How well-defined the true max-gradient depth of a recorded field is, row by row.
+
+    Attributes
+    ----------
+    times : numpy.ndarray
+        Times of the field's rows [s].
+    ambiguous : numpy.ndarray of bool
+        A second maximum of the gradient, more than 1 m from the largest, reaches
+        (1 − :data:`AMBIGUITY`) of it (a tracker on either peak is right).
+    no_thermocline : numpy.ndarray of bool
+        The column has no thermocline to track: its largest warming gradient
+        (temperature *increasing* with depth, an inversion) exceeds its largest
+        cooling gradient −dT/dz, or the largest −dT/dz is below
+        :data:`NO_GRADIENT`.
+    """
+
+    times: FloatArray
+    ambiguous: np.ndarray
+    no_thermocline: np.ndarray
+
+    def at(self, t: FloatArray) -> tuple[np.ndarray, np.ndarray]:
+        """``(ambiguous, no_thermocline)`` at times ``t`` [s] (the row in force at each time)."""
+        i = np.clip(np.searchsorted(self.times, np.asarray(t), "right") - 1, 0, self.times.size - 1)
+        return self.ambiguous[i], self.no_thermocline[i]
+
+
+def truth_flags(field: Field, config: ESCConfig, margin: float = AMBIGUITY) -> TruthFlags:
+    """Flag the rows of ``field`` whose true max-gradient depth is ambiguous or meaningless.
+
+    Within ``[z_top, z_bottom]`` of ``config``, on the gradient the truth is
+    taken from (the centred difference of the field's table, 1 m across on its
+    0.5 m grid): a row is *ambiguous* when :func:`maxima`'s local maxima above
+    (1 − ``margin``) of the largest one (merged within 1 m) number two or more,
+    and has *no thermocline* when its largest inversion (+dT/dz) exceeds its
+    largest −dT/dz (a winter column warming into a halocline) or there is no
+    gradient at all.  Used to report the fraction of time within 1 m over the
+    time with a well-defined truth beside the raw fraction.
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_profiles
+    >>> z = np.arange(0.0, 30.0, 0.5)
+    >>> one = 20 - 2 * np.tanh((z - 10) / 1.5)
+    >>> two = one - 1.9 * np.tanh((z - 20) / 1.5)     # a second step, 5 % weaker
+    >>> warm = 10 + 0.1 * z + 0.5 * np.tanh((z - 15) / 2)   # warming with depth
+    >>> f = field_from_profiles([0, 1, 2], z, [one, two, warm], substeps=1)
+    >>> q = truth_flags(f, ESCConfig())
+    >>> q.ambiguous.tolist(), q.no_thermocline.tolist()
+    ([False, True, True], [False, False, True])
+    """
+    z = field.depth
+    inside = (z >= config.z_top) & (z <= config.z_bottom)
+    g = -np.gradient(field.temperature, z, axis=-1)[:, inside]
+    zi = z[inside]
+    ambiguous = np.zeros(field.times.size, dtype=bool)
+    for i, row in enumerate(g):
+        top = float(np.max(row))
+        ambiguous[i] = not top > NO_GRADIENT or _local_maxima(zi, row, (1 - margin) * top).size > 1
+    down, up = np.max(g, axis=-1), np.max(-g, axis=-1)
+    return TruthFlags(
+        np.asarray(field.times, dtype=float), ambiguous, (up > down) | ~(down > NO_GRADIENT)
     )

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from ctdkit.trackers.base import TRACKERS, BinnedLeg, LegBins, Ramp, Tracker
 from ctdkit.trackers.newton import NewtonESC, ProfiledNewtonESC
+from ctdkit.trackers.rescan import RescanESC
 from ctdkit.trackers.yoyo import (
     AverageGradientBandTracker,
     GradientThresholdTracker,
@@ -38,6 +39,7 @@ _LAZY = {
         "make_tracker",
         "suite_table",
         "to_markdown",
+        "truth_columns",
     ),
 }
 
@@ -51,6 +53,7 @@ __all__ = [
     "PeakGradientTracker",
     "ProfiledNewtonESC",
     "Ramp",
+    "RescanESC",
     "Tracker",
     *(name for names in _LAZY.values() for name in names),
 ]

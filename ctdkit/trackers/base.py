@@ -40,6 +40,7 @@ TRACKERS: tuple[str, ...] = (
     "esc-newton",
     "esc-scan",
     "esc-profile",
+    "esc-rescan",
     "threshold",
     "peak",
     "band",

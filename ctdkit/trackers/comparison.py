@@ -21,6 +21,8 @@ import pandas as pd
 from ctdkit._typing import SeedLike
 from ctdkit._validation import check_choice
 from ctdkit.esc import ESCConfig, make_field
+from ctdkit.esc.metrics import fraction_within
+from ctdkit.esc.recorded import TruthFlags
 from ctdkit.esc.replay import reachable_truth, scaled_field
 from ctdkit.trackers.base import TRACKERS, Tracker
 from ctdkit.trackers.newton import NewtonESC, ProfiledNewtonESC
@@ -41,6 +43,7 @@ __all__ = [
     "make_tracker",
     "suite_table",
     "to_markdown",
+    "truth_columns",
 ]
 
 #: How far above the true max-gradient depth the comparison starts by default [m].
@@ -68,6 +71,10 @@ def make_tracker(name: str, config: ESCConfig | None = None, **options: Any) -> 
         return NewtonESC(**{**limits, **options})
     if name == "esc-scan":
         return ProfiledNewtonESC(**{"speed": 0.5, "search_range": 6.0, **limits, **options})
+    if name == "esc-rescan":
+        from ctdkit.trackers.rescan import RescanESC
+
+        return RescanESC(**{**limits, **options})
     cls = {
         "esc-profile": ProfiledNewtonESC,
         "threshold": GradientThresholdTracker,
@@ -185,6 +192,50 @@ def compare_trackers(
             field, trk, config, duration=duration, start_depth=z0, rng=rng, sample_dt=sample_dt
         )
     return Comparison(results, z0)
+
+
+#: Keys :func:`truth_columns` adds to a comparison row on a recorded field, in order.
+TRUTH_KEYS = ("ambiguous_share", "no_thermocline_share", "fraction_within_1m_clear")
+
+
+def truth_columns(result: TrackResult, flags: TruthFlags) -> dict[str, float | None]:
+    """How well-defined the truth was, and the fraction within 1 m over the time it was.
+
+    ``ambiguous_share`` and ``no_thermocline_share`` are the shares of the
+    replay's time whose truth is ambiguous or has no thermocline
+    (:func:`ctdkit.esc.recorded.truth_flags`); ``fraction_within_1m_clear``
+    is ``fraction_within_1m`` (the vehicle within 1 m of the moving truth after
+    the first lock) counted only over the time with neither: reported *beside*
+    the raw fraction, never instead of it.
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_profiles
+    >>> from ctdkit.esc.recorded import truth_flags
+    >>> from ctdkit.trackers import NewtonESC, track
+    >>> z = np.arange(0.0, 30.0, 0.5)
+    >>> step = [20 - 2 * np.tanh((z - c) / 1.5) for c in (12.0, 14.0)]
+    >>> f = field_from_profiles([0, 600], z, step)
+    >>> cfg = ESCConfig(dt=0.01)
+    >>> r = track(f, NewtonESC(), cfg, duration=600, start_depth=10.0)
+    >>> cols = truth_columns(r, truth_flags(f, cfg))
+    >>> cols["ambiguous_share"], cols["no_thermocline_share"]
+    (0.0, 0.0)
+    >>> cols["fraction_within_1m_clear"] == r.metrics.fraction_within_1m
+    True
+    """
+    s = result.series
+    t = s["time"].values
+    ambiguous, flat = flags.at(t)
+    within = fraction_within(
+        t, s["z"].values, s["z_true"].values, result.metrics.t_first_lock_s,
+        where=~(ambiguous | flat),
+    )  # fmt: skip
+    return {
+        "ambiguous_share": float(np.mean(ambiguous)),
+        "no_thermocline_share": float(np.mean(flat)),
+        "fraction_within_1m_clear": within,
+    }
 
 
 #: The former name of :func:`compare_trackers` (kept working).
