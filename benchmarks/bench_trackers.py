@@ -80,7 +80,7 @@ def real_fields(data: Path | None, cfg: ESCConfig) -> list[tuple[str, object, ES
     return out
 
 
-#: Recorded T(z, t) fields of ../shared/data for the moving-thermocline comparison.
+#: Recorded T(z, t) fields of ../shared/data for the moving-thermocline comparison (tuning set).
 RECORDED = (
     ("lake/Sparkling.daily.wtr", "Sparkling Lake chain"),
     ("glider/dfo-eva035-20190718.nc", "SeaExplorer dfo-eva035"),
@@ -89,62 +89,111 @@ RECORDED = (
     ("zoo/glider/oceglider_ga_538-20151124T1730-delayed.nc", "Slocum ga_538"),
     ("zoo/glider/seagliderOG1_p0050003_20080606.nc", "Seaglider sg005 dive"),
 )
+#: Held back (chosen before the re-scan policy was tuned, run only for the final figures):
+#: two Slocum science segments, a SeaExplorer sub-sampled log and one month of the lake
+#: chain replayed on its own (``cast`` rows 60-90: 2009-07-01 to 07-31).
+HELD_BACK = (
+    ("zoo/slocum/electa-2023-143-00-050.tbd", "Slocum electa (held back)"),
+    ("zoo/slocum/maria-997-2022-165-0-10.tbd", "Slocum maria-997 (held back)"),
+    ("zoo/other/oceglider_sea019.54.gli.sub.100.gz", "SeaExplorer sea019 (held back)"),
+    ("lake/Sparkling.daily.wtr#60:91", "Sparkling Lake July (held back)"),
+)
+
+
+def recorded_field(data: Path, rel: str):
+    """The T(z, t) of ``rel`` (``path#a:b``: casts a to b − 1 of a chain only)."""
+    import warnings
+
+    from ctdkit.io import read
+
+    path, _, rows = rel.partition("#")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ds = read(data / path)
+        if rows:
+            a, b = (int(v) for v in rows.split(":"))
+            ds = ds.isel(cast=slice(a, b))
+        return field_from_dataset(ds, time_varying=True)
+
+
+def nearest_leg(field):
+    """The legs of a yo-yo field held until half-way to the next one (no blend)."""
+    from ctdkit.esc import field_from_profiles
+
+    legs, t = field.temperature[::8], field.times[::8]  # field_from_profiles' 8 substeps
+    half = (t[:-1] + t[1:]) / 2
+    lo, hi = np.r_[t[0], half + 1.0], np.r_[half, t[-1]]
+    times = np.column_stack([lo, hi]).ravel()
+    rows = np.repeat(legs, 2, axis=0)
+    return field_from_profiles(times, field.depth, rows, name="nearest leg", substeps=1)
 
 
 def recorded(cfg: ESCConfig, data: Path | None) -> pd.DataFrame:
     """Every tracker on the recorded T(z, t) fields (chain, glider logs); table + figure."""
-    import warnings
-
-    from ctdkit.esc.recorded import recorded_config
-    from ctdkit.esc.replay import scaled_field
-    from ctdkit.io import read
+    from ctdkit.esc.recorded import recorded_config, truth_flags
+    from ctdkit.esc.replay import reachable_truth, scaled_field
+    from ctdkit.trackers import truth_columns
 
     if data is None:
         print("../shared/data not found: no recorded fields")
         return pd.DataFrame()
     rows, runs = [], {}
-    for rel, label in RECORDED:
+    for (rel, label), held in [(r, False) for r in RECORDED] + [(r, True) for r in HELD_BACK]:
         t0 = time.perf_counter()
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            field = field_from_dataset(read(data / rel), time_varying=True)
+        field = recorded_field(data, rel)
         fcfg = recorded_config(field, cfg)
         scaled, scale = scaled_field(field)
         c = compare(scaled, TRACKERS, fcfg, time_scale=1.0)
+        flags = truth_flags(reachable_truth(scaled, fcfg), fcfg)
         runs[label] = c
         span = float(scaled.times[-1])
-        for r in c.rows():
-            rows.append({"field": label, "time_scale": round(scale, 2), "span_s": round(span),
-                         "z_bottom": fcfg.z_bottom, **r})  # fmt: skip
+        for r in c.results.values():
+            rows.append({"field": label, "held_back": held, "time_scale": round(scale, 2),
+                         "span_s": round(span), "z_bottom": fcfg.z_bottom,
+                         **r.metrics.row(), **truth_columns(r, flags)})  # fmt: skip
         print(f"{label}: {time.perf_counter() - t0:.0f} s")
     df = rounded(pd.DataFrame(rows))
     df.to_csv(DOCS / "user" / "trackers_recorded.csv", index=False)
     print(to_markdown(df))
+    goal = df[df["tracker"].isin(["esc-newton", "esc-scan", "esc-profile", "esc-rescan"])]
+    best = goal.groupby("field", sort=False)[["fraction_within_1m", "fraction_within_1m_clear"]]
+    print("best improved ESC per field:\n" + to_markdown(best.max().reset_index()))
     static = DOCS / "_static"
     fields = list(runs)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    fig, axes = plt.subplots(2, 1, figsize=(11, 7.5), layout="constrained", sharex=True)
     width = 0.8 / len(TRACKERS)
     x = np.arange(len(fields))
     for i, name in enumerate(TRACKERS):
         sub = df[df["tracker"] == name].set_index("field").reindex(fields)
-        axes[0].bar(x + i * width, sub["fraction_within_1m"].fillna(0.0), width, label=name)
-        axes[1].bar(x + i * width, sub["energy_J"] / sub["span_s"], width, label=name)
-    for ax in axes:
-        ax.set_xticks(x + 0.4 - width / 2, fields, rotation=30, ha="right", fontsize="small")
+        bars = axes[0].bar(x + i * width, sub["fraction_within_1m"].fillna(0.0), width, label=name)
+        clear = sub["fraction_within_1m_clear"].astype(float).fillna(0.0)
+        axes[0].scatter(x + i * width, clear, s=9, color="k", marker="_", zorder=3)
+        axes[1].bar(x + i * width, sub["energy_J"] / sub["span_s"], width,
+                    color=bars.patches[0].get_facecolor())  # fmt: skip
+    axes[1].set_xticks(x + 0.4 - width / 2, fields, rotation=30, ha="right", fontsize="small")
     axes[0].axhline(0.9, color="k", ls=":", lw=1)
-    axes[0].set(ylabel="fraction of time within 1 m (after first lock)", ylim=(0, 1))
+    axes[0].axvline(len(RECORDED) - 0.1, color="0.5", lw=1)
+    axes[0].set(ylabel="fraction of time within 1 m\n(after first lock; –: over the clear time)",
+                ylim=(0, 1))  # fmt: skip
     axes[1].set(ylabel="mean thruster power [W]")
-    axes[1].legend(fontsize="small", ncol=2)
+    axes[1].legend(*axes[0].get_legend_handles_labels(), fontsize="small", ncol=4, loc="upper left")
     fig.savefig(static / "trackers_recorded.png", dpi=80)
     plt.close(fig)
     lake = runs.get("Sparkling Lake chain")
     if lake is not None:
-        sub = {k: v for k, v in lake.results.items() if k in ("esc", "esc-newton", "peak")}
+        keep = ("esc", "esc-scan", "esc-rescan", "peak")
+        sub = {k: v for k, v in lake.results.items() if k in keep}
         fig, ax = plt.subplots(figsize=(10, 4.2), layout="constrained")
         plot_tracks(sub, ax=ax, variable="estimate")
         ax.set_xlabel("replay time [s] (199 days replayed 199× faster)")
         fig.savefig(static / "trackers_lake_chain.png", dpi=80)
         plt.close(fig)
+    dfo = recorded_field(data, RECORDED[1][0])
+    dcfg = recorded_config(dfo, cfg)
+    for build, what in ((lambda f: f, "linear blend"), (nearest_leg, "nearest leg")):
+        c = compare(scaled_field(build(dfo))[0], ["esc-scan", "esc-rescan"], dcfg, time_scale=1.0)
+        fr = {k: v.metrics.fraction_within_1m for k, v in c.results.items()}
+        print(f"dfo-eva035 between legs by {what}: within 1 m {fr}")
     print("wrote docs/user/trackers_recorded.csv, docs/_static/trackers_recorded.png")
     return df
 

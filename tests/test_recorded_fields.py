@@ -92,3 +92,14 @@ def test_no_thermocline_on_the_baltic_winter_log_only(shared_data, rel, flat):
     q = truth_flags(field, recorded_config(field, CFG))
     # measured: voto 0.84 of its rows (T rises into the halocline), SG542 none
     assert flat[0] <= float(np.mean(q.no_thermocline)) <= flat[1]
+
+
+def test_replay_says_no_thermocline_on_a_column_warming_with_depth():
+    from ctdkit.esc import field_from_cast, replay
+    from ctdkit.esc.recorded import convergence_note
+
+    z = np.arange(0.0, 40.0, 0.5)
+    warm = 8 + 1.5 * np.tanh((z - 20) / 2) - 0.2 * np.tanh((z - 10) / 1.0)
+    r = replay(field_from_cast(z, warm), duration=60.0, mission="esc", start_depth=30.0)
+    note = convergence_note(r)
+    assert note is not None and note.startswith("no thermocline to track"), note

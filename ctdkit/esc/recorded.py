@@ -263,7 +263,8 @@ def maxima(
 def convergence_note(result: Any) -> str | None:
     """One line saying why a replay's estimate never settled (None when it converged).
 
-    Checks, in order: no measurable gradient anywhere within the limits; a
+    Checks, in order: no measurable gradient anywhere within the limits; no
+    thermocline (an inversion stronger than any −dT/dz, :func:`truth_flags`); a
     gradient below the sensor noise; no gradient where the ESC started; the
     estimate pinned at a limit; still moving over the last three periods; or
     settled away from the true maximum.
@@ -278,6 +279,12 @@ def convergence_note(result: Any) -> str | None:
         )
     if m.t_converge_s is not None:
         return None
+    g_up = float(np.max(-y[inside]))
+    if g_up > g_max:  # the rule of truth_flags: an inversion, no thermocline
+        return (
+            f"no thermocline to track: temperature increases with depth by up to "
+            f"{g_up:.3g} °C/m, more than its largest decrease ({g_max:.3g} °C/m)"
+        )
     noise = cfg.noise * math.sqrt(2.0) / (2.0 * cfg.dist)
     if noise > 0 and g_max < noise:
         return (

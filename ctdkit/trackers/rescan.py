@@ -12,8 +12,8 @@ strength while another one grows.
 
 The tracker's step logic is :class:`ProfiledNewtonESC`'s, unchanged: the
 policy only decides when to start a new traverse from the depth where the
-vehicle is (the first one local, as ``esc-scan``; the later ones over the
-whole range by default, since the new maximum can be anywhere).
+vehicle is (the first one ±6 m, as ``esc-scan``; the later ones ±15 m by
+default, since the new maximum can be farther).
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ class RescanESC(Tracker):
 
     Parameters
     ----------
-    fraction : float, default 0.5
+    fraction : float, default 0.7
         Re-scan when the running mean of the measured gradient falls below
         this fraction of its best value since the last hand-over to Newton ESC.
     memory : float, default 30
@@ -46,9 +46,10 @@ class RescanESC(Tracker):
     search_range : float or None, default 6
         Half-height of the *first* traverse about the start depth [m] (the
         ``esc-scan`` start); None: the full range between the limits.
-    rescan_range : float or None, default None
-        Half-height of the later traverses about the vehicle [m]; default the
-        full range (a thermocline that moved or a new maximum can be anywhere).
+    rescan_range : float or None, default 15
+        Half-height of the later traverses about the vehicle [m] (a lake's
+        whole column; the 14–34 m jumps of a glider section); None: the full
+        range (on a 300 m glider dive a full traverse costs ≈ 20 min).
     speed : float, default 0.5
         Vertical speed of the traverses and transits [m/s].
     z_top, z_bottom : float, default 0.675, 30
@@ -83,12 +84,12 @@ class RescanESC(Tracker):
     def __init__(
         self,
         *,
-        fraction: float = 0.5,
+        fraction: float = 0.7,
         memory: float = 30.0,
         settle: float = 60.0,
         every: float | None = None,
         search_range: float | None = 6.0,
-        rescan_range: float | None = None,
+        rescan_range: float | None = 15.0,
         speed: float = 0.5,
         z_top: float = 0.675,
         z_bottom: float = 30.0,
