@@ -103,3 +103,26 @@ def test_replay_says_no_thermocline_on_a_column_warming_with_depth():
     r = replay(field_from_cast(z, warm), duration=60.0, mission="esc", start_depth=30.0)
     note = convergence_note(r)
     assert note is not None and note.startswith("no thermocline to track"), note
+
+
+@pytest.mark.parametrize(
+    ("rel", "scan", "rescan"),
+    [
+        ("glider/p5420304.nc", 0.935, 0.924),  # tuning: SG542 (docs/user/trackers_recorded.csv)
+        ("zoo/slocum/maria-997-2022-165-0-10.tbd", 0.417, 0.604),  # held back
+    ],
+)
+def test_recorded_table_rows(shared_data, rel, scan, rescan):
+    from ctdkit.esc.replay import scaled_field
+    from ctdkit.io import read
+    from ctdkit.trackers import compare
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        field = field_from_dataset(read(shared_data / rel), time_varying=True)
+    cfg = recorded_config(field, CFG)
+    c = compare(scaled_field(field)[0], ["esc-scan", "esc-rescan"], cfg, time_scale=1.0)
+    got = {k: v.metrics.fraction_within_1m for k, v in c.results.items()}
+    # the bench's rows, same seed and step: equal up to the platform's float rounding
+    assert got["esc-scan"] == pytest.approx(scan, abs=0.01)
+    assert got["esc-rescan"] == pytest.approx(rescan, abs=0.01)
