@@ -120,6 +120,7 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
             "PeakGradientTracker",
             "NewtonESC",
             "ProfiledNewtonESC",
+            "RescanESC",
             "ThesisESC",
             "Comparison",
             "TrackMetrics",
