@@ -52,6 +52,7 @@ def assert_same_run(source, trk, cfg=CFG, **kwargs):
     # the tracker object ends where its Python twin ends
     assert trk.mode == twin.mode
     assert trk.estimate == pytest.approx(twin.estimate, abs=1e-12, nan_ok=True)
+    assert getattr(trk, "rescans", None) == getattr(twin, "rescans", None)
     return fast
 
 
@@ -91,7 +92,12 @@ def test_compiled_loop_on_a_recorded_chain(shared_data):
         chain = read(shared_data / "lake/Sparkling.daily.wtr")
         field = field_from_dataset(chain, time_varying=True)
     cfg = ESCConfig(dt=0.05, z_bottom=15.0)
-    for trk in (make_tracker("esc-scan", cfg, rescan=300.0), make_tracker("band", cfg)):
+    trackers = (
+        make_tracker("esc-scan", cfg, rescan=300.0),
+        make_tracker("band", cfg),
+        make_tracker("esc-rescan", cfg, every=300.0),
+    )
+    for trk in trackers:
         assert_same_run(field, trk, cfg, duration=1200.0, start_depth=3.0)
 
 
@@ -132,6 +138,57 @@ def test_compiled_loop_equals_python_step_any_parameters(options, start):
     name, kwargs = options
     assert_same_run("gaussian", make_tracker(name, CFG, **kwargs), CFG, duration=400.0,
                     start_depth=start)  # fmt: skip
+
+
+Z = np.arange(0.0, 30.0, 0.5)
+
+
+def _two_steps(a: float, b: float) -> np.ndarray:
+    """Two temperature steps, at 10 m (drop ``2a``) and 20 m (drop ``2b``) [°C]."""
+    return 20 - a * np.tanh((Z - 10) / 1.5) - b * np.tanh((Z - 20) / 1.5)
+
+
+@pytest.fixture(scope="module")
+def fading():
+    """The strong step moves from 10 m to 20 m between 300 s and 900 s (esc-rescan re-scans)."""
+    from ctdkit.esc import field_from_profiles
+
+    steps = [_two_steps(2, 0.5)] * 2 + [_two_steps(0.5, 2)] * 2
+    return field_from_profiles([0, 300, 900, 1500], Z, steps)
+
+
+@pytest.mark.parametrize(
+    ("options", "rescans"),
+    [
+        ({}, 1),  # the fade at 10 m: one re-scan, then it holds 20 m
+        ({"fraction": 0.01, "every": 200.0}, 5),  # the timer
+        ({"every": 250.0, "rescan_range": None, "rescan": 400.0}, 4),  # full traverses; inner timer
+    ],
+)
+def test_compiled_rescan_on_a_fading_step(fading, options, rescans):
+    trk = make_tracker("esc-rescan", CFG, **options)
+    r = assert_same_run(fading, trk, CFG, duration=1500.0, start_depth=8.0, rng=0)
+    assert trk.rescans == rescans  # measured, the same on the Python path (above)
+    assert abs(r.metrics.estimate_final - 20.0) < 0.5
+
+
+@settings(max_examples=10, deadline=None)
+@given(
+    fraction=st.floats(0.3, 0.95),
+    memory=st.floats(2.0, 60.0),
+    settle=st.floats(0.0, 120.0),
+    every=st.one_of(st.none(), st.floats(60.0, 400.0)),
+    search_range=st.one_of(st.none(), st.floats(2.0, 10.0)),
+    rescan_range=st.one_of(st.none(), st.floats(2.0, 20.0)),
+    start=st.floats(1.0, 29.0),
+)
+def test_compiled_rescan_any_parameters(
+    fading, fraction, memory, settle, every, search_range, rescan_range, start
+):
+    options = {"fraction": fraction, "memory": memory, "settle": settle, "every": every}
+    ranges = {"search_range": search_range, "rescan_range": rescan_range}
+    trk = make_tracker("esc-rescan", CFG, **options, **ranges)
+    assert_same_run(fading, trk, CFG, duration=1000.0, start_depth=start, rng=1, sample_dt=0.05)
 
 
 def test_user_trackers_run_their_python_step():

@@ -1,7 +1,7 @@
 r"""The built-in trackers compiled into the closed loop: state vector, named slots, one loop.
 
 :func:`ctdkit.trackers.track` runs a built-in tracker (``esc-newton``,
-``esc-scan``, ``esc-profile``, ``threshold``, ``peak``, ``band``) through
+``esc-scan``, ``esc-profile``, ``esc-rescan``, ``threshold``, ``peak``, ``band``) through
 :func:`run_tracker`: the tracker's step logic, the reference ramp between two
 samples and the compiled plant (:func:`ctdkit.esc.plant.simulate`) in one
 compiled loop, which never returns to Python between samples.
@@ -14,7 +14,9 @@ from ``k = p[KMIN]``).  Each function here is the compiled twin of one method
 of the Python classes (:class:`~ctdkit.trackers.base.Ramp`,
 :class:`~ctdkit.trackers.base.LegBins`, :class:`~ctdkit.trackers.base.BinnedLeg`,
 :class:`~ctdkit.trackers.base.FullProfile`,
-:class:`~ctdkit.trackers.newton.NewtonESC`, ...), whose :meth:`step` is the
+:class:`~ctdkit.trackers.newton.NewtonESC`, ...; :func:`rescan_step` wraps
+:func:`profiled_step` with the fade watch of
+:class:`~ctdkit.trackers.rescan.RescanESC`), whose :meth:`step` is the
 reference: the tests run both on synthetic, time-varying and real fields and
 require the same trajectories (to 1e-12 m).  ``min``/``max`` keep Python's
 argument order (:func:`pmin`, :func:`pmax`) and means use numpy's pairwise sum
@@ -36,6 +38,7 @@ from ctdkit._typing import FloatArray
 from ctdkit.esc.plant import Y_NEXT, simulate
 from ctdkit.trackers.base import Tracker
 from ctdkit.trackers.newton import NewtonESC, ProfiledNewtonESC
+from ctdkit.trackers.rescan import RescanESC
 from ctdkit.trackers.yoyo import (
     AverageGradientBandTracker,
     GradientThresholdTracker,
@@ -45,14 +48,15 @@ from ctdkit.trackers.yoyo import (
 __all__ = ["KINDS", "TP", "TS", "pack", "run_tracker", "tracker_reset", "tracker_step", "unpack"]
 
 # Kinds of tracker (slot KIND of the parameter vector).
-NEWTON, PROFILED, THRESHOLD, PEAK, BAND = range(5)
+NEWTON, PROFILED, THRESHOLD, PEAK, BAND, RESCANNING = range(6)
 
 # Named slots of the parameter vector.
 KIND, TOP, BOT, SPEED, TOL, BIN, KMIN, NBINS = range(8)
 OMEGA_N, A2_N, KNEWTON, VMAX, TRUST, MEMORY, WARMUP, FLAT = range(8, 16)
 SRANGE, RESCAN, GREF, THRTC, THRBOT, THRTOP, ZSPAN = range(16, 23)
-FRACTION, EXTENSION, GMIN, REPROFILE, MINBAND = range(23, 28)
-TPSIZE = 28
+FRACTION, EXTENSION, GMIN, REPROFILE, MINBAND = range(23, 28)  # FRACTION: also esc-rescan's
+RRANGE, WMEMORY, SETTLE, EVERY = range(28, 32)
+TPSIZE = 32
 
 # Named slots of the state vector.
 EST, MODE, RT, RZREF, RTARGET, CUR0, CUR1 = range(7)
@@ -60,7 +64,8 @@ PFDONE, PFREC, PFFIRST, PFLAST = range(7, 11)
 NEST, NORIGIN, NT0, NT, NSWEEP, NMODE, NC0, NC1, NC2, NLO, NHI = range(11, 22)
 NSUM = 22  # 8 exponentially weighted sums follow: Σw, Σu, Σu², Σu³, Σu⁴, Σy, Σuy, Σu²y
 TNEWTON, GCUR, DOWN, DETECTED, EXIT, YTOP, YBOT, MEAN, TPROFILE, OVERFLOW = range(30, 40)
-TSSIZE = 40
+SCANR, WMEAN, WBEST, THAND, TLAST, RESCANS = range(40, 46)
+TSSIZE = 46
 
 # Rows of the bin table: sums and counts of the yo-yo leg (0) and of the full profile (1).
 SUM0, CNT0, SUM1, CNT1 = range(4)
@@ -80,6 +85,7 @@ KINDS: dict[type, int] = {
     GradientThresholdTracker: THRESHOLD,
     PeakGradientTracker: PEAK,
     AverageGradientBandTracker: BAND,
+    RescanESC: RESCANNING,
 }
 
 
@@ -107,6 +113,7 @@ class TP:
         ZSPAN,
     )
     FRACTION, EXTENSION, G_MIN, REPROFILE, MIN_BAND = FRACTION, EXTENSION, GMIN, REPROFILE, MINBAND
+    RESCAN_RANGE, WATCH_MEMORY, SETTLE, EVERY = RRANGE, WMEMORY, SETTLE, EVERY
     SIZE = TPSIZE
 
 
@@ -127,6 +134,14 @@ class TS:
     C0, C1, C2, LO, HI, SUMS = NC0, NC1, NC2, NLO, NHI, NSUM
     T_NEWTON, G, DOWN, DETECTED, EXIT, TOP, BOTTOM = TNEWTON, GCUR, DOWN, DETECTED, EXIT, YTOP, YBOT
     MEAN, T_PROFILE, OVERFLOW = MEAN, TPROFILE, OVERFLOW
+    SEARCH_RANGE, WATCH_MEAN, WATCH_BEST, T_HAND, T_LAST, RESCANS = (
+        SCANR,
+        WMEAN,
+        WBEST,
+        THAND,
+        TLAST,
+        RESCANS,
+    )
     SIZE = TSSIZE
 
 
@@ -151,6 +166,7 @@ def pack(tracker: Tracker, margin: float = 10.0) -> FloatArray | None:
     kind = KINDS.get(type(tracker))
     if kind is None:
         return None
+    outer, tracker = tracker, getattr(tracker, "first", tracker)  # esc-rescan: its first scan
     p = np.full(TPSIZE, math.nan)
     p[KIND], p[TOP], p[BOT] = kind, tracker.z_top, tracker.z_bottom
     newton = tracker if kind == NEWTON else getattr(tracker, "newton", None)
@@ -173,8 +189,17 @@ def pack(tracker: Tracker, margin: float = 10.0) -> FloatArray | None:
         pad = (t.z_bottom - t.z_top) + margin
         kmin = math.floor((t.z_top - pad) / p[BIN])
         p[KMIN], p[NBINS] = kmin, math.floor((t.z_bottom + pad) / p[BIN]) - kmin + 1
-    if kind == PROFILED:
+    if kind in (PROFILED, RESCANNING):
         p[SRANGE], p[RESCAN] = _nan(tracker.search_range), _nan(tracker.rescan)
+    if kind == RESCANNING:
+        r: RescanESC = outer  # type: ignore[assignment]
+        p[RRANGE], p[FRACTION], p[WMEMORY], p[SETTLE], p[EVERY] = (
+            _nan(r.again.search_range),
+            r.fraction,
+            r.memory,
+            r.settle,
+            _nan(r.every),
+        )
     elif kind == THRESHOLD:
         p[GREF], p[THRTC], p[THRBOT], p[THRTOP], p[ZSPAN] = (
             _nan(tracker.g_ref),
@@ -202,12 +227,17 @@ def new_state(p: FloatArray) -> tuple[FloatArray, FloatArray]:
 
 
 def unpack(tracker: Tracker, p: FloatArray, s: FloatArray) -> None:
-    """Copy the estimate and mode of the state ``s`` to ``tracker`` (its Python twin)."""
-    newton = int(p[KIND]) == NEWTON
+    """Copy the estimate and mode of the state ``s`` to ``tracker`` (its Python twin).
+
+    Also Newton ESC's fit ``coefficients`` and esc-rescan's count of ``rescans``.
+    """
+    kind = int(p[KIND])
     tracker.estimate = float(s[EST])
-    tracker.mode = NEWTON_MODE_NAMES[int(s[NMODE])] if newton else MODE_NAMES[int(s[MODE])]
-    if newton:
+    tracker.mode = NEWTON_MODE_NAMES[int(s[NMODE])] if kind == NEWTON else MODE_NAMES[int(s[MODE])]
+    if kind == NEWTON:
         tracker.coefficients = (float(s[NC0]), float(s[NC1]), float(s[NC2]))  # type: ignore[attr-defined]
+    elif kind == RESCANNING:
+        tracker.rescans = int(s[RESCANS])  # type: ignore[attr-defined]
 
 
 # -- Python's min/max (argument order kept) ------------------------------------------
@@ -566,9 +596,9 @@ def newton_step(s, p, t, z, y):  # noqa: ANN001, ANN201
 
 @jit
 def profiled_scan(s, p, bins, t, z, zref):  # noqa: ANN001, ANN201
-    """``ProfiledNewtonESC._scan``."""
+    """``ProfiledNewtonESC._scan``; half-height ``s[SCANR]`` (the running tracker's range)."""
     ramp_reset(s, p, t, zref)
-    r = p[SRANGE]
+    r = s[SCANR]
     profile_start(s, p, bins, z, z - r, z + r)  # NaN range: the full limits
     s[MODE] = M_PROFILE
 
@@ -596,6 +626,56 @@ def profiled_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
     s[EST] = s[NEST]
     if not math.isnan(p[RESCAN]) and t - s[TNEWTON] >= p[RESCAN]:
         profiled_scan(s, p, bins, t, z, ref)
+    return ref
+
+
+# -- RescanESC -------------------------------------------------------------------------
+
+
+@jit
+def rescan_watch(s, t):  # noqa: ANN001, ANN201
+    """``RescanESC._watch``: forget the gradient history at ``t``."""
+    s[THAND] = math.inf
+    s[TLAST] = t
+    s[WMEAN] = math.nan
+    s[WBEST] = 0.0
+
+
+@jit
+def rescan_reset(s, p, bins, t, z):  # noqa: ANN001, ANN201
+    """:meth:`RescanESC.reset` (and ``ProfiledNewtonESC.reset`` with ``s[SCANR]`` set)."""
+    profiled_scan(s, p, bins, t, z, z)
+    s[EST] = math.nan
+    s[RESCANS] = 0.0
+    rescan_watch(s, t)
+
+
+@jit
+def rescan_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
+    """:meth:`RescanESC.step`: :func:`profiled_step`, then the fade watch while Newton ESC runs."""
+    est = s[EST]
+    ref = profiled_step(s, p, bins, t, z, y)
+    if not math.isfinite(s[EST]):  # the inner tracker has none: keep the last one
+        s[EST] = est
+    if s[MODE] != M_NEWTON:
+        return ref
+    if not math.isfinite(s[THAND]):  # hand-over at this step
+        s[THAND] = t
+    dt = t - s[TLAST]
+    s[TLAST] = t
+    if not math.isfinite(s[WMEAN]):
+        s[WMEAN] = y
+    else:
+        s[WMEAN] += (y - s[WMEAN]) * pmin(1.0, dt / p[WMEMORY])
+    if t - s[THAND] >= p[SETTLE]:
+        s[WBEST] = pmax(s[WBEST], s[WMEAN])
+    faded = s[WBEST] > 0 and s[WMEAN] < p[FRACTION] * s[WBEST]
+    due = not math.isnan(p[EVERY]) and t - s[THAND] >= p[EVERY]
+    if faded or due:
+        s[SCANR] = p[RRANGE]  # the later traverses: RescanESC.again
+        profiled_scan(s, p, bins, t, z, z)  # a new traverse from where the vehicle is
+        s[RESCANS] += 1.0
+        rescan_watch(s, t)
     return ref
 
 
@@ -745,9 +825,9 @@ def tracker_reset(s, p, bins, t, z):  # noqa: ANN001, ANN201
     if kind == NEWTON:
         newton_reset(s, p, t, z)
         s[EST] = s[NEST]
-    elif kind == PROFILED:
-        profiled_scan(s, p, bins, t, z, z)
-        s[EST] = math.nan
+    elif kind == PROFILED or kind == RESCANNING:
+        s[SCANR] = p[SRANGE]
+        rescan_reset(s, p, bins, t, z)
     else:
         s[EST] = math.nan
         ramp_reset(s, p, t, z)
@@ -769,6 +849,8 @@ def tracker_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
         return ref
     if kind == PROFILED:
         return profiled_step(s, p, bins, t, z, y)
+    if kind == RESCANNING:
+        return rescan_step(s, p, bins, t, z, y)
     return _yoyo_step(s, p, bins, kind, t, z, y)
 
 
