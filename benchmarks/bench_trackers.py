@@ -1,6 +1,6 @@
 """Tracker comparison: the suite table, the improved-ESC goal sweep, plots and speed.
 
-Run on demand from the repository root (takes several minutes)::
+Run on demand from the repository root (≈ 1 min on the shared 2-core machine)::
 
     python benchmarks/bench_trackers.py [--duration 2500] [--dt 0.01] [--quick] [--speed]
 
@@ -10,12 +10,14 @@ T(z, t): the lake chain and glider logs; ``--recorded`` runs only that) and the
 figures ``docs/_static/trackers_*.png``,
 and prints everything.  Real casts are taken from ``../shared/data`` when found.
 ``--speed`` prints only the speed table (CPU time of ``track()`` per tracker:
-compiled loop, Python ``step()`` path, original; ≈ 20 s).
+compiled loop, Python ``step()`` path, original (for esc-rescan, newer than the
+compiled loop: its Python path); ≈ 30 s).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from pathlib import Path
 
@@ -25,6 +27,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+
+# this checkout's ctdkit, not an installed one (a worktree would benchmark another branch)
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from ctdkit.analytic import GaussianProfile  # noqa: E402
 from ctdkit.esc import ESCConfig, field_from_dataset  # noqa: E402
@@ -283,7 +288,8 @@ def figures(cfg: ESCConfig, data: Path | None) -> None:
 
 #: CPU time [s] of track() before the compiled plant (commit 5597a35^, the whole closed loop
 #: in Python), measured on this machine by this speed() at 2500 s / Δt = 10 ms and 500 s /
-#: Δt = 1 ms (gaussian profile, start 10 m, median of 3 after warm-up).
+#: Δt = 1 ms (gaussian profile, start 10 m, median of 3 after warm-up).  A tracker newer
+#: than the compiled plant (esc-rescan) has no such figure: its original is its Python path.
 ORIGINAL = {
     0.01: {"esc": 0.738, "esc-newton": 1.753, "esc-scan": 1.675, "esc-profile": 1.623,
            "threshold": 0.807, "peak": 0.781, "band": 0.787},
@@ -325,9 +331,9 @@ def speed(repeats: int = 5) -> pd.DataFrame:
 
             fast = _cpu(run, repeats)
             slow = fast if name == "esc" else _cpu(lambda: run(True), max(1, repeats // 2))
-            orig = ORIGINAL[dt][name]
+            orig = ORIGINAL[dt].get(name, slow)
             rows.append({"tracker": name, "dt_s": dt, "duration_s": duration,
-                         "original_s": orig, "python_step_s": round(slow, 4),
+                         "original_s": round(orig, 4), "python_step_s": round(slow, 4),
                          "compiled_s": round(fast, 4),
                          "speedup": round(orig / fast, 1) if orig else None})  # fmt: skip
             print(f"speed dt={dt:g} {name:12s}: {fast:.4f} s compiled, {slow:.3f} s Python step, "
