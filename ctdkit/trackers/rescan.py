@@ -13,7 +13,10 @@ strength while another one grows.
 The tracker's step logic is :class:`ProfiledNewtonESC`'s, unchanged: the
 policy only decides when to start a new traverse from the depth where the
 vehicle is (the first one ±6 m, as ``esc-scan``; the later ones ±15 m by
-default, since the new maximum can be farther).
+default, since the new maximum can be farther).  :func:`ctdkit.trackers.track`
+runs it compiled (``ctdkit.trackers.kernels.rescan_step``: the compiled
+``ProfiledNewtonESC`` step inside the same watch); :meth:`RescanESC.step` is
+the reference the tests hold it to.
 """
 
 from __future__ import annotations
