@@ -8,7 +8,10 @@ For each cast ``replay(ds)`` runs with its defaults (thesis §7.3 gains, four
 profiles, ESC from the largest measured gradient, limits from the data's
 useful range) and the final Ẑ_MAF is compared with the depth of the largest
 1 m-binned gradient of the cast (``thermocline_depth(..., spacing=1)``) below
-3 m and within the mission limits.  The casts were split into a tuning set
+3 m and within the mission limits.  The same maximum with the bin edges
+shifted by 0.25, 0.5 and 0.75 m (:data:`PHASES`) says when that reference is
+itself ill-defined (two near-equal steps that 1 m bins split differently).
+The casts were split into a tuning set
 (:data:`TUNING`, used while choosing the defaults) and a held-back set
 (:data:`HELD_BACK`, run only at the end).
 """
@@ -24,8 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from ctdkit.esc import ESCConfig, field_from_dataset, replay
+from ctdkit.esc.replay import cast_leg
 from ctdkit.io import read
-from ctdkit.profile import select_leg
 from ctdkit.thermocline import thermocline_depth
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -60,16 +63,24 @@ def shared_data() -> Path | None:
     return None
 
 
-def binned_max(ds, z_lo: float, z_hi: float) -> tuple[float, float]:
-    """Depth and value of the largest 1 m-binned gradient of the down leg within [z_lo, z_hi]."""
+#: Offsets of the 1 m bins' edges [m] for the bin-phase check (:func:`binned_max`).
+PHASES = (0.0, 0.25, 0.5, 0.75)
+
+
+def binned_max(ds, z_lo: float, z_hi: float, phase: float = 0.0) -> tuple[float, float]:
+    """Depth and value of the largest 1 m-binned gradient of the replayed leg within [z_lo, z_hi].
+
+    The leg is the one the replay bins (:func:`ctdkit.esc.replay.cast_leg`:
+    the down profile ``prepare`` keeps), not the file's first down leg.
+    """
     if "depth" in ds.dims:
         z, t = ds["depth"].values, ds["temperature"].values
     else:
-        leg = select_leg(ds, "down")
+        leg = cast_leg(ds, "down")
         z, t = leg["depth"].values, leg["temperature"].values
     ok = np.isfinite(z) & np.isfinite(t) & (z >= z_lo) & (z <= z_hi)
-    d, g = thermocline_depth(z[ok], t[ok], spacing=1.0)
-    return float(d), float(g)
+    d, g = thermocline_depth(z[ok] + phase, t[ok], spacing=1.0)
+    return float(d) - phase, float(g)
 
 
 def casts(data: Path, items):
@@ -102,11 +113,14 @@ def run(data: Path, items, dt: float) -> list[dict]:
         s = r.summary()
         z_b, g_b = binned_max(ds, cfg.z_top - cfg.dist, cfg.z_bottom + cfg.dist)
         err = s["z_hat_maf_final"] - z_b
-        rows.append({"cast": name, "err": err, "converged": s["converged"]})
+        z_ph = [binned_max(ds, cfg.z_top - cfg.dist, cfg.z_bottom + cfg.dist, p)[0] for p in PHASES]
+        err_any = min(abs(s["z_hat_maf_final"] - zp) for zp in z_ph)
+        rows.append({"cast": name, "err": err, "err_any": err_any, "phase_spread": np.ptp(z_ph)})
         print(
             f"{name[-48:]:48s} z {cfg.z_top:5.2f}-{cfg.z_bottom:6.1f} m  1 m max {z_b:6.1f} m "
             f"({g_b:5.2f} °C/m)  Ẑ_MAF {s['z_hat_maf_final']:6.2f}  err {err:+6.2f}  "
-            f"{s['maximum_held']:6s} conv {s['converged']!s:5s} {time.perf_counter() - t0:4.1f} s"
+            f"{s['maximum_held']:6s} conv {s['converged']!s:5s} phases ±{np.ptp(z_ph) / 2:4.2f} m "
+            f"{time.perf_counter() - t0:4.1f} s"
         )
     return rows
 
@@ -116,6 +130,13 @@ def report(label: str, rows: list[dict]) -> None:
     print(
         f"{label}: {int((err <= 1.0).sum())}/{err.size} casts within 1 m of the 1 m-binned "
         f"maximum (median |error| {np.median(err):.2f} m, worst {err.max():.2f} m)"
+    )
+    any_ = np.array([r["err_any"] for r in rows])
+    moved = [r["cast"] for r in rows if r["phase_spread"] > 1.0]
+    print(
+        f"{label}: {int((any_ <= 1.0).sum())}/{any_.size} within 1 m of the maximum at one of "
+        f"the bin phases {PHASES} m; the maximum moves > 1 m with the phase on: "
+        + (", ".join(moved) or "none")
     )
 
 

@@ -114,3 +114,60 @@ def test_cli_not_converged_says_why(tmp_path, capsys):
     assert data["config"]["a1"] == 0.1 and data["config"]["mission"] == "esc"
     lines = [ln for ln in err.splitlines() if "not converged" in ln]
     assert len(lines) == 1 and "no temperature gradient" in lines[0]
+
+
+def _sparse_cast():
+    """Argo-like levels 10 m apart: the gradient is flat (0.5 °C/m) from 20 to 30 m."""
+    levels = np.array([0.0, 10.0, 20.0, 30.0, 40.0, 60.0])
+    temp = np.array([20.0, 19.0, 16.0, 11.0, 9.0, 8.0])
+    z = np.arange(0.0, 60.0, 0.5)
+    return field_from_cast(z, np.interp(z, levels, temp), name="sparse")
+
+
+def test_first_reference_takes_the_middle_of_a_flat_maximum():
+    from ctdkit.esc.mission import first_reference
+
+    z = np.linspace(0.0, 40.0, 801)
+    flat = np.interp(z, [0, 19, 28, 40], [0.1, 0.55, 0.55, 0.2])
+    # fraction 1: the middle of the plateau (23.5 m ± a bin), not its first bin (19 m)
+    assert first_reference(z, flat, 1.0) == pytest.approx(23.5, abs=0.5)
+    # a single peak: its bin; fraction < 1 keeps the shallowest-bin rule of fig. 3.5
+    peak = np.exp(-(((z - 15) / 3) ** 2))
+    assert first_reference(z, peak, 1.0) == pytest.approx(15.0, abs=0.3)
+    assert first_reference(z, flat, 0.4) < 12.0
+
+
+def test_sparse_cast_holds_the_middle_and_says_the_data_cannot_do_better():
+    r = replay(_sparse_cast(), recorded_config(_sparse_cast(), dt=0.01))
+    s = r.summary()
+    # the 1 m-binned maximum of a linear segment is its middle, 25 m; Ẑ_MAF within 0.5 m
+    assert abs(s["z_hat_maf_final"] - 25.0) < 0.5
+    assert s["z_true_global"] == pytest.approx(25.0, abs=0.5) and s["maximum_held"] == "global"
+    if not s["converged"]:  # the field's own truth is an edge of the flat layer
+        assert "is flat from" in s["note"] and "sparse levels" in s["note"]
+
+
+@pytest.mark.parametrize(
+    ("name", "binned"),
+    # tuning casts of benchmarks/bench_esc_recorded.py: an Argo profile at ≈ 10 dbar
+    # (flat gradient 19-28.7 m) and a glider's prepared down leg (samples 21.5, 28.2 m)
+    [("argo/D4901079_007.nc", 23.5), ("glider/dfo-eva035-20190718.nc", 25.0)],
+)
+def test_real_sparse_casts_within_1m(shared_data, name, binned):
+    from ctdkit.esc.replay import cast_leg
+    from ctdkit.io import read
+    from ctdkit.thermocline import thermocline_depth
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ds = read(shared_data / name)
+    ds = ds.isel(cast=0) if "cast" in ds.dims else ds
+    field = field_from_dataset(ds)
+    r = replay(field, recorded_config(field, dt=0.01))
+    leg = ds if "depth" in ds.dims else cast_leg(ds)
+    z, t = leg["depth"].values, leg["temperature"].values
+    ok = np.isfinite(z) & np.isfinite(t) & (z >= r.config.z_top - 0.5)
+    assert float(thermocline_depth(z[ok], t[ok], spacing=1.0)[0]) == pytest.approx(binned)
+    # measured: 23.75 m (Argo) and 24.75 m (glider); before the plateau rule 27.0 / 25.1 m
+    assert abs(r.metrics.z_hat_maf_final - binned) < 1.0
+    assert r.summary()["maximum_held"] == "global"

@@ -22,6 +22,7 @@ from ctdkit._typing import ArrayLike, FloatArray
 from ctdkit._validation import as_float_array
 
 __all__ = [
+    "PLATEAU",
     "STATE_CODES",
     "first_reference",
     "has_track",
@@ -33,6 +34,9 @@ __all__ = [
 STATE_CODES = {"profiling": 0, "transit": 1, "esc": 2, "surfacing": 3}
 #: Hold at each turn of a profile / end of a transit [s].
 HOLD = 5.0
+#: Bins within this fraction of the largest measured gradient form its plateau
+#: (:func:`first_reference`, :func:`ctdkit.esc.recorded.plateau`).
+PLATEAU = 0.02
 
 
 def transit_reference(z_from: float, z_to: float, speed: float, dt: float) -> FloatArray:
@@ -61,16 +65,27 @@ def profile_reference(
     return np.concatenate(legs)
 
 
-def first_reference(depth: ArrayLike, gradient: ArrayLike, fraction: float = 0.4) -> float:
+def first_reference(
+    depth: ArrayLike, gradient: ArrayLike, fraction: float = 0.4, plateau: float = PLATEAU
+) -> float:
     """Shallowest depth where the gradient reaches ``fraction`` of its maximum [m].
 
-    The measured gradients of the profiles are averaged in 0.5 m depth bins first.
+    The measured gradients of the profiles are averaged in 0.5 m depth bins
+    first.  With ``fraction = 1`` (the depth of the largest gradient, the
+    recorded-data default) the reference is the middle of the run of
+    contiguous bins within ``plateau`` (2 %) of the maximum around the bin
+    of the maximum: between two levels of a sparse cast (an Argo float's
+    10 dbar) the interpolated gradient is flat, and its first bin is an edge
+    of the layer, not its centre (the rule of a 1 m-binned maximum).
 
     Examples
     --------
     >>> z = np.linspace(0, 30, 301)
     >>> round(first_reference(z, np.exp(-((z - 15) / 3) ** 2)), 2)
     12.25
+    >>> flat = np.interp(z, [0, 10, 20, 30], [0.1, 0.5, 0.5, 0.2])   # levels 10 m apart
+    >>> round(first_reference(z, flat, 1.0), 2)
+    15.25
     """
     z = as_float_array(depth, "depth", ndim=1, min_size=2)
     g = as_float_array(gradient, "gradient", ndim=1)
@@ -85,8 +100,16 @@ def first_reference(depth: ArrayLike, gradient: ArrayLike, fraction: float = 0.4
     top = np.nanmax(mean[valid])
     if not top > 0:
         raise ValueError(f"the profiles show no positive gradient (maximum {top:.3g} °C/m)")
-    first = np.flatnonzero(valid & (mean >= fraction * top))[0]
-    return float(edges[first] + 0.25)
+    first = int(np.flatnonzero(valid & (mean >= fraction * top))[0])
+    if fraction < 1:
+        return float(edges[first] + 0.25)
+    near = valid & (mean >= (1 - plateau) * top)
+    last = first
+    while first > 0 and near[first - 1]:
+        first -= 1
+    while last + 1 < edges.size and near[last + 1]:
+        last += 1
+    return float((edges[first] + edges[last]) / 2 + 0.25)
 
 
 def has_track(time: ArrayLike, z_hat_maf: ArrayLike, window: float, tolerance: float) -> bool:

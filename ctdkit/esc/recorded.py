@@ -29,6 +29,7 @@ import numpy as np
 from ctdkit._typing import FloatArray
 from ctdkit.esc.config import ESCConfig
 from ctdkit.esc.environment import Field
+from ctdkit.esc.mission import PLATEAU
 
 __all__ = [
     "DEPTH_MARGIN",
@@ -42,6 +43,7 @@ __all__ = [
     "convergence_note",
     "default_time_scale",
     "maxima",
+    "plateau",
     "recorded_config",
     "recorded_duration",
     "sensor_gradient_profile",
@@ -221,14 +223,39 @@ def _local_maxima(z: FloatArray, y: FloatArray, floor: float) -> FloatArray:
     return z[np.asarray(out)]
 
 
+def plateau(z: FloatArray, y: FloatArray, fraction: float = PLATEAU) -> tuple[float, float]:
+    """Top and bottom [m] of the layer where ``y`` stays within ``fraction`` of its maximum.
+
+    Between two levels of a sparse cast (Argo at 10 dbar, a glider's thinned
+    log) the interpolated temperature is linear, so the gradient is flat over
+    the whole gap and its maximum is the layer, not a depth; its middle is
+    the convention of a 1 m-binned maximum.
+
+    Examples
+    --------
+    >>> z = np.arange(0.0, 40.0, 0.5)
+    >>> plateau(z, np.interp(z, [0, 19, 28, 40], [0.1, 0.55, 0.55, 0.2]))
+    (19.0, 28.0)
+    """
+    k = int(np.argmax(y))
+    near = y >= (1 - fraction) * y[k] if y[k] > 0 else y >= y[k]
+    a = b = k
+    while a > 0 and near[a - 1]:
+        a -= 1
+    while b + 1 < y.size and near[b + 1]:
+        b += 1
+    return float(z[a]), float(z[b])
+
+
 def maxima(
     field: Field, config: ESCConfig, z_end: float, t: float = 0.0
 ) -> tuple[float, float, float, float]:
     """The global maximum and the local maximum nearest to ``z_end`` of the measured gradient.
 
     The gradient is what the two sensors measure (:func:`sensor_gradient_profile`)
-    at time ``t``, within ``[z_top, z_bottom]``; local maxima are those above
-    a third of the global one, merged within 1 m.
+    at time ``t``, within ``[z_top, z_bottom]``; the global one is the middle
+    of its :func:`plateau` (a sparse cast's flat gradient between two
+    levels); local maxima are those above a third of it, merged within 1 m.
 
     Returns
     -------
@@ -249,8 +276,8 @@ def maxima(
     z, y = z[inside], y[inside]
     if z.size == 0:
         return (math.nan,) * 4
-    k = int(np.argmax(y))
-    z_g, y_g = float(z[k]), float(y[k])
+    top, bottom = plateau(z, y)
+    z_g, y_g = (top + bottom) / 2, float(np.max(y))
     peaks = _local_maxima(z, y, y_g / 3.0) if y_g > 0 else np.zeros(0)
     if peaks.size == 0 or not math.isfinite(z_end):
         return z_g, y_g, z_g, y_g
@@ -303,6 +330,13 @@ def convergence_note(result: Any) -> str | None:
                 "profile-first mission"
             )
     zm = float(m.z_hat_maf_final)
+    top, bottom = plateau(z[inside], y[inside])
+    if bottom - top > 2 * cfg.a2 and top - 0.5 <= zm <= bottom + 0.5:
+        return (
+            f"the largest gradient {g_max:.3g} °C/m is flat from {top:.2f} to {bottom:.2f} m "
+            f"(sparse levels: the data do not place the maximum within that layer); "
+            f"Ẑ_MAF {zm:.2f} m is in it, {abs(zm - (top + bottom) / 2):.2f} m from its middle"
+        )
     for name, lim in (("z_top", cfg.z_top), ("z_bottom", cfg.z_bottom)):
         if abs(zm - lim) < 0.05:
             return f"the estimate is pinned at {name} = {lim:g} m"

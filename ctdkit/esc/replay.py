@@ -49,6 +49,7 @@ from ctdkit.esc.recorded import (
 __all__ = [
     "ReplayResult",
     "batch_replay",
+    "cast_leg",
     "field_from_dataset",
     "make_field",
     "replay",
@@ -204,7 +205,7 @@ def field_from_dataset(
     >>> field_from_dataset(ds, time_varying=True).times[[0, -1]].tolist()   # legs' mid-times
     [0.0, 410.0]
     """
-    from ctdkit.profile import select_leg, vertical_dim
+    from ctdkit.profile import vertical_dim
 
     check_choice(leg, "leg", ("down", "up"))
     name = str(ds.attrs.get("profile_name", ds.attrs.get("source_file", "dataset")))
@@ -215,9 +216,7 @@ def field_from_dataset(
             return _stacked_casts_field(ds, name, spacing)
         ds = ds.isel(cast=0)
     if not time_varying:
-        one = _prepared_down_leg(ds) if leg == "down" else None
-        if one is None:
-            one = select_leg(ds, "down" if leg == "down" else "up")
+        one = cast_leg(ds, leg)
         return field_from_cast(
             one["depth"].values,
             one["temperature"].values,
@@ -227,25 +226,40 @@ def field_from_dataset(
     return _yoyo_field(ds, name, spacing)
 
 
-def _prepared_down_leg(ds: xr.Dataset) -> xr.Dataset | None:
-    """The samples :func:`ctdkit.prepare` keeps of a raw cast (its down profile), or None.
+def cast_leg(ds: xr.Dataset, leg: str = "down") -> xr.Dataset:
+    """The samples of a raw cast (dim ``sample``) that a static replay bins.
 
-    None when ``prepare`` leaves the cast alone (not a raw cast) or keeps fewer
-    than two samples; then the first down leg of :func:`~ctdkit.profile.select_leg`
-    is used as before.
+    For ``leg='down'``: the down profile :func:`ctdkit.prepare` keeps (its QC
+    flags applied), when ``prepare`` recognises a raw cast and keeps at least
+    two samples; otherwise (and for ``'up'``) the first such leg of
+    :func:`~ctdkit.profile.select_leg`.  A reference computed on the cast (the
+    benchmark's 1 m-binned maximum) must use these samples: a glider file's
+    prepared down profile need not be its first leg.
+
+    Examples
+    --------
+    >>> from ctdkit.profile import make_profile
+    >>> z = np.r_[np.linspace(0, 20, 41), np.linspace(20, 0, 41)]
+    >>> cast_leg(make_profile(depth=z, temperature=20 - np.tanh(z - 10)))["depth"].size
+    40
     """
-    from ctdkit.qc.dataset import apply_flags
-    from ctdkit.qc.prepare import prepare
-    from ctdkit.qc.rules import PREPARE_FLAG
+    from ctdkit.profile import select_leg
 
-    prepared = prepare(ds)
-    if PREPARE_FLAG not in prepared.variables:
-        return None
-    kept = apply_flags(prepared)
-    good = np.flatnonzero(
-        np.isfinite(kept["depth"].values) & np.isfinite(kept["temperature"].values)
-    )
-    return kept.isel(sample=good) if good.size >= 2 else None
+    check_choice(leg, "leg", ("down", "up"))
+    if leg == "down":
+        from ctdkit.qc.dataset import apply_flags
+        from ctdkit.qc.prepare import prepare
+        from ctdkit.qc.rules import PREPARE_FLAG
+
+        prepared = prepare(ds)
+        if PREPARE_FLAG in prepared.variables:
+            kept = apply_flags(prepared)
+            good = np.flatnonzero(
+                np.isfinite(kept["depth"].values) & np.isfinite(kept["temperature"].values)
+            )
+            if good.size >= 2:
+                return kept.isel(sample=good)
+    return select_leg(ds, leg)
 
 
 def _warn_skipped(name: str, n: int, what: str) -> None:
