@@ -147,6 +147,19 @@ def test_sparse_cast_holds_the_middle_and_says_the_data_cannot_do_better():
         assert "is flat from" in s["note"] and "sparse levels" in s["note"]
 
 
+def test_restarted_esc_does_not_drift_on_a_constant_gradient():
+    # linear T: nothing to climb; with the high-pass filter started at rest the step
+    # y0 = 0.5 °C/m moved Ẑ by K_ζ A1 y0 ω/(ω² + ω_h²) = 0.707 m after the transit
+    # (measured 0.707 m without prime_highpass, 0.000 m with it)
+    z = np.arange(0.0, 60.0, 0.5)
+    f = field_from_cast(z, 30.0 - 0.5 * z)
+    cfg = recorded_config(f, dt=0.01, z_bottom=50.0)
+    r = replay(f, cfg, start_depth=20.0, mission="profiles-surface-esc")
+    esc = r.series["state"].values == 2
+    z0 = float(r.series["z_hat"].values[esc][0])
+    assert abs(r.metrics.z_hat_maf_final - z0) < 0.05
+
+
 @pytest.mark.parametrize(
     ("name", "binned"),
     # tuning casts of benchmarks/bench_esc_recorded.py: an Argo profile at ≈ 10 dbar

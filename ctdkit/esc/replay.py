@@ -36,7 +36,7 @@ from ctdkit.esc.mission import (
     profile_reference,
     transit_reference,
 )
-from ctdkit.esc.plant import Plant
+from ctdkit.esc.plant import Plant, S
 from ctdkit.esc.recorded import (
     NO_GRADIENT,
     convergence_note,
@@ -52,6 +52,7 @@ __all__ = [
     "cast_leg",
     "field_from_dataset",
     "make_field",
+    "prime_highpass",
     "replay",
     "reachable_truth",
     "resolve_defaults",
@@ -656,6 +657,7 @@ def _run_mission(
             tr = transit_reference(run.vs[0], target, config.profile_speed, dt)
             run.run(tr.size, tr, STATE_CODES["transit"])
         run.restart_esc(run.vs[0])
+        prime_highpass(run)
     t_end = duration if config.mission_time is None else min(duration, config.mission_time)
     esc_steps = int(round(t_end / dt)) - run.k
     a, b = run.run(esc_steps, None, STATE_CODES["esc"])
@@ -669,6 +671,23 @@ def _run_mission(
             tr = np.concatenate([tr, np.full(max(run.remaining - tr.size, 0), config.z_top)])
             run.run(run.remaining, tr, STATE_CODES["surfacing"])
     return run, profiles
+
+
+def prime_highpass(run: Plant) -> None:
+    """Start a restarted ESC's high-pass filter settled on the gradient measured now.
+
+    After the profiles and the transit the ESC restarts where the vehicle
+    holds; with the filter state at zero the measured gradient y₀ enters as a
+    step, whose decaying response demodulated by A1 sin ωt moves Ẑ by
+    ≈ K_ζ A1 y₀ ω/(ω² + ω_h²) (0.8 m on a 0.56 °C/m plateau, §7.3 gains) with
+    no gradient to climb.  The filter state x of ``hp = y − ω_h x``
+    (:data:`ctdkit.esc.plant.S` ``.HPX``) is set to its steady value y₀/ω_h,
+    so a constant gradient gives ``hp = 0``.  Synthetic replays
+    (``mission='esc'``) start at rest as in ch. 6.
+    """
+    y0 = float(run.out[5, run.row - 1]) if run.row > 0 else 0.0
+    if np.isfinite(y0):
+        run.ctrl.state[S.HPX] = y0 / run.config.cutoff
 
 
 _SERIES = (
