@@ -184,3 +184,32 @@ def test_real_sparse_casts_within_1m(shared_data, name, binned):
     # measured: 23.75 m (Argo) and 24.75 m (glider); before the plateau rule 27.0 / 25.1 m
     assert abs(r.metrics.z_hat_maf_final - binned) < 1.0
     assert r.summary()["maximum_held"] == "global"
+
+
+def _with_fault(z, t, at):
+    """``t`` with a failed-sensor spike: +30 °C in the 1 m below ``at`` [m]."""
+    return np.where((z >= at) & (z < at + 1.0), t + 30.0, t)
+
+
+def test_failed_sensor_is_said_not_converged():
+    z = np.arange(0.0, 40.0, 0.1)
+    f = field_from_cast(z, _with_fault(z, _two_steps(z), 25.0), name="fault")
+    r = replay(f, recorded_config(f, dt=0.01))
+    s = r.summary()
+    # the profiles' largest gradient is the spike (≈ 30 °C/m at 25 m): the ESC holds it
+    assert s["converged"] is False
+    assert "failed sensor" in s["note"] and "> 20 °C/m" in s["note"]
+
+
+def test_real_cast_with_an_injected_fault(shared_data):
+    # tuning cast SBE19plus (its largest real gradient ≈ 0.9 °C/m) with a spike at 15 m
+    from ctdkit.io import read
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ds = read(shared_data / "ctd" / "SBE19plus.cnv")
+    clean = field_from_dataset(ds)
+    assert replay(clean, recorded_config(clean, dt=0.01)).summary()["note"] is None
+    bad = field_from_cast(clean.depth, _with_fault(clean.depth, clean.temperature[0], 15.0))
+    s = replay(bad, recorded_config(bad, dt=0.01)).summary()
+    assert not s["converged"] and "failed sensor" in s["note"]

@@ -37,6 +37,7 @@ __all__ = [
     "SIGNIFICANT_FRACTION",
     "SURFACE_LAYER",
     "MAX_SPAN",
+    "MAX_GRADIENT",
     "AMBIGUITY",
     "NO_GRADIENT",
     "TruthFlags",
@@ -67,6 +68,10 @@ MIN_BOTTOM = 30.0
 ESC_TIME = 1500.0
 #: Largest gradient [°C/m] below which the water counts as unstratified (nothing to track).
 NO_GRADIENT = 1e-4
+#: Largest gradient [°C/m] a thermocline shows at the sensors' 1 m baseline: sharper
+#: is a failed sensor or a spike (the strongest in the test data is Sparkling Lake's
+#: ≈ 5 °C/m metalimnion; ocean thermoclines stay below ≈ 2 °C/m).
+MAX_GRADIENT = 20.0
 #: Two maxima of the gradient more than 1 m apart and within this fraction of
 #: each other make the true max-gradient depth ambiguous (:func:`truth_flags`).
 AMBIGUITY = 0.1
@@ -290,7 +295,9 @@ def maxima(
 def convergence_note(result: Any) -> str | None:
     """One line saying why a replay's estimate never settled (None when it converged).
 
-    Checks, in order: no measurable gradient anywhere within the limits; no
+    Checks, in order: no measurable gradient anywhere within the limits; a
+    gradient sharper than :data:`MAX_GRADIENT` (a failed sensor: said even when
+    the estimate settled on it, and ``converged`` is then False); no
     thermocline (an inversion stronger than any −dT/dz, :func:`truth_flags`); a
     gradient below the sensor noise; no gradient where the ESC started; the
     estimate pinned at a limit; still moving over the last three periods; or
@@ -303,6 +310,13 @@ def convergence_note(result: Any) -> str | None:
     if not g_max > NO_GRADIENT:
         return (
             f"no temperature gradient between z_top {cfg.z_top:g} m and z_bottom {cfg.z_bottom:g} m"
+        )
+    if g_max > MAX_GRADIENT:
+        z_f = float(z[inside][np.argmax(y[inside])])
+        return (
+            f"the largest gradient {g_max:.3g} °C/m at {z_f:.2f} m is sharper than any "
+            f"thermocline (> {MAX_GRADIENT:g} °C/m): a failed sensor or a spike; "
+            "QC the cast first (ctdkit qc, ctdkit.prepare)"
         )
     if m.t_converge_s is not None:
         return None

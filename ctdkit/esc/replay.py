@@ -38,6 +38,7 @@ from ctdkit.esc.mission import (
 )
 from ctdkit.esc.plant import Plant, S
 from ctdkit.esc.recorded import (
+    MAX_GRADIENT,
     NO_GRADIENT,
     convergence_note,
     default_time_scale,
@@ -108,10 +109,12 @@ class ReplayResult:
     def converged(self) -> bool:
         """True when Ẑ_MAF settled within 0.5 m of a true maximum (``t_converge_s`` is set).
 
-        Never on a field without a gradient (below 1e-4 °C/m: nothing to track).
+        Never on a field without a gradient (below 1e-4 °C/m: nothing to track)
+        nor on one whose largest gradient exceeds
+        :data:`~ctdkit.esc.recorded.MAX_GRADIENT` (20 °C/m: a failed sensor).
         """
         return self.metrics.t_converge_s is not None and bool(
-            self.metrics.max_gradient_true > NO_GRADIENT
+            NO_GRADIENT < self.metrics.max_gradient_true <= MAX_GRADIENT
         )
 
     def summary(self) -> dict[str, Any]:
