@@ -467,6 +467,8 @@ JSON_KEYS = [
     "z_true_global",
     "z_true_local",
     "maximum_held",
+    "z_true_second",
+    "second_fraction",
     "note",
     "mission",
     "config",

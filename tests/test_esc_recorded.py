@@ -213,3 +213,41 @@ def test_real_cast_with_an_injected_fault(shared_data):
     bad = field_from_cast(clean.depth, _with_fault(clean.depth, clean.temperature[0], 15.0))
     s = replay(bad, recorded_config(bad, dt=0.01)).summary()
     assert not s["converged"] and "failed sensor" in s["note"]
+
+
+def test_near_equal_steps_are_named(two_step_field):
+    from ctdkit.esc import field_from_function
+
+    near = field_from_function(
+        lambda z: 20 - 0.9 * np.tanh((z - 6) / 1) - 1.0 * np.tanh((z - 14) / 1), (0, 40)
+    )
+    s = replay(near, recorded_config(near, dt=0.01), duration=50.0).summary()
+    assert s["z_true_second"] == pytest.approx(6.0, abs=0.3)
+    assert s["second_fraction"] == pytest.approx(0.9, abs=0.02)
+    # a step a third as strong is reported with its fraction; one step alone: None
+    s = replay(two_step_field, recorded_config(two_step_field, dt=0.01), duration=50.0).summary()
+    assert s["second_fraction"] is None or s["second_fraction"] < 0.4
+    z = np.arange(0.0, 40.0, 0.1)
+    one = field_from_cast(z, 20 - np.tanh((z - 12) / 2))
+    assert (
+        replay(one, recorded_config(one, dt=0.01), duration=50.0).summary()["z_true_second"] is None
+    )
+
+
+def test_real_near_equal_steps_said_on_stderr(shared_data, capsys):
+    # tuning cast SBE19plus: 0.91 °C/m at 9.25 m and 0.77 °C/m at 6.25 m to the sensors;
+    # its 1 m-binned maximum is 6.0 m with the bin edges at whole metres, 9.25-9.75 m
+    # with them shifted by 0.25-0.75 m (benchmarks/bench_esc_recorded.py)
+    from ctdkit.cli import main
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        status = main(["replay", str(shared_data / "ctd" / "SBE19plus.cnv"), "--dt", "0.01",
+                       "--json"])  # fmt: skip
+    out, err = capsys.readouterr()
+    data = json.loads(out)
+    assert status == 0 and data["converged"] and data["maximum_held"] == "global"
+    assert data["z_true_global"] == pytest.approx(9.25, abs=0.3)
+    assert data["z_true_second"] == pytest.approx(6.25, abs=0.3)
+    assert data["second_fraction"] == pytest.approx(0.85, abs=0.03)
+    assert sum("two near-equal maxima" in ln for ln in err.splitlines()) == 1

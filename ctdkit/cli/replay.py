@@ -42,6 +42,8 @@ JSON_KEYS = (
     "z_true_global",
     "z_true_local",
     "maximum_held",
+    "z_true_second",
+    "second_fraction",
     "note",
     "mission",
     "config",
@@ -117,6 +119,7 @@ def run(args: argparse.Namespace) -> int:
 
     from ctdkit import datasets
     from ctdkit.esc import replay
+    from ctdkit.esc.recorded import NEAR_EQUAL
 
     if args.profile and args.file:
         raise ValueError("give FILE or --profile NAME, not both")
@@ -147,6 +150,13 @@ def run(args: argparse.Namespace) -> int:
         save(plot_replay(result), args.plot)
     if summary["note"] is not None:
         print(f"ctdkit replay: not converged: {summary['note']}", file=sys.stderr)
+    if (summary["second_fraction"] or 0.0) >= NEAR_EQUAL:
+        print(
+            f"ctdkit replay: two near-equal maxima: {summary['z_true_global']:.2f} m and "
+            f"{summary['z_true_second']:.2f} m ({summary['second_fraction']:.0%} of the "
+            "first): which is the thermocline depends on the scale it is measured at",
+            file=sys.stderr,
+        )
     if args.json:
         emit_json({k: summary[k] for k in JSON_KEYS})
         return 0
@@ -167,6 +177,11 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"maxima:            global {m['z_true_global']:.2f} m, nearest local "
         f"{m['z_true_local']:.2f} m (holds {held})"
+        + (
+            ""
+            if m["z_true_second"] is None
+            else f", second {m['z_true_second']:.2f} m ({m['second_fraction']:.0%})"
+        )
     )
     print(f"measured gradient: {m['gradient_final']:.4f} °C/m")
     t_c = m["t_converge_s"]

@@ -40,6 +40,7 @@ __all__ = [
     "MAX_GRADIENT",
     "AMBIGUITY",
     "NO_GRADIENT",
+    "NEAR_EQUAL",
     "TruthFlags",
     "convergence_note",
     "default_time_scale",
@@ -47,6 +48,7 @@ __all__ = [
     "plateau",
     "recorded_config",
     "recorded_duration",
+    "second_maximum",
     "sensor_gradient_profile",
     "truth_flags",
     "useful_range",
@@ -75,6 +77,11 @@ MAX_GRADIENT = 20.0
 #: Two maxima of the gradient more than 1 m apart and within this fraction of
 #: each other make the true max-gradient depth ambiguous (:func:`truth_flags`).
 AMBIGUITY = 0.1
+#: A second maximum of the measured gradient, more than 1 m from the global one,
+#: reaching this fraction of it makes "the" max-gradient depth a matter of scale
+#: (:func:`second_maximum`): SBE19plus's two steps, 0.77 and 0.91 °C/m to the
+#: sensors, swap order in 1 m bins shifted by 0.25 m.
+NEAR_EQUAL = 0.8
 #: Longest default replay of a recorded T(z, t) [s]: longer records (a lake chain over
 #: months) are replayed faster than recorded (:func:`default_time_scale`).
 MAX_SPAN = 86400.0
@@ -290,6 +297,40 @@ def maxima(
     if abs(z_l - z_g) <= 1.0:
         z_l = z_g
     return z_g, y_g, z_l, float(np.interp(z_l, z, y))
+
+
+def second_maximum(field: Field, config: ESCConfig, t: float = 0.0) -> tuple[float, float]:
+    """The largest local maximum of the measured gradient more than 1 m from the global one.
+
+    Same gradient and limits as :func:`maxima`; local maxima above a third of
+    the global one, merged within 1 m.
+
+    Returns
+    -------
+    tuple of float
+        ``(z_second, fraction)``: its depth [m] and its gradient over the
+        global one [1]; ``(nan, nan)`` when there is none.
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_function
+    >>> two = lambda z: 20 - 0.9 * np.tanh((z - 6) / 1) - 1.0 * np.tanh((z - 14) / 1)
+    >>> [round(v, 2) for v in second_maximum(field_from_function(two, (0, 30)), ESCConfig())]
+    [6.0, 0.9]
+    """
+    z, y = sensor_gradient_profile(field, config.dist, t)
+    inside = (z >= config.z_top) & (z <= config.z_bottom)
+    z, y = z[inside], y[inside]
+    if z.size == 0 or not np.max(y) > 0:
+        return math.nan, math.nan
+    z_g, y_g, _, _ = maxima(field, config, math.nan, t)
+    peaks = _local_maxima(z, y, y_g / 3.0)
+    peaks = peaks[np.abs(peaks - z_g) > 1.0]
+    if peaks.size == 0:
+        return math.nan, math.nan
+    values = np.interp(peaks, z, y)
+    k = int(np.argmax(values))
+    return float(peaks[k]), float(values[k] / y_g)
 
 
 def convergence_note(result: Any) -> str | None:

@@ -8,6 +8,7 @@ mission phases through the fast kernel and returns the time series as an
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, fields
@@ -45,6 +46,7 @@ from ctdkit.esc.recorded import (
     maxima,
     recorded_config,
     recorded_duration,
+    second_maximum,
 )
 
 __all__ = [
@@ -127,13 +129,18 @@ class ReplayResult:
         and ``z_true_local`` (the largest maximum of the measured gradient
         within the limits, and the local maximum nearest to the final Ẑ_MAF:
         equal when the tracker holds the global one), ``maximum_held``
-        (``'global'`` or ``'local'``), ``note`` (why it did not settle, or
+        (``'global'`` or ``'local'``), ``z_true_second`` and ``second_fraction``
+        (the largest other local maximum more than 1 m away and its gradient
+        over the global one, None when there is none; from
+        :data:`~ctdkit.esc.recorded.NEAR_EQUAL` (0.8) on, which step is "the"
+        maximum depends on the scale it is measured at), ``note`` (why it did not settle, or
         None), ``mission`` and ``config`` (every ESCConfig parameter, the
         mission, duration and start depth).
         """
         m, s = self.metrics, self.series
         t = s["time"].values
         z_g, _, z_l, _ = maxima(self.field, self.config, m.z_hat_maf_final, float(t[-1]))
+        z_2, f_2 = second_maximum(self.field, self.config, float(t[-1]))
         esc = s["state"].values == STATE_CODES["esc"]
         lock = first_lock(t[esc], s["z_hat_maf"].values[esc], s["z_true"].values[esc])
         return {
@@ -144,6 +151,8 @@ class ReplayResult:
             "z_true_global": z_g,
             "z_true_local": z_l,
             "maximum_held": "global" if z_l == z_g else "local",
+            "z_true_second": None if math.isnan(z_2) else z_2,
+            "second_fraction": None if math.isnan(f_2) else f_2,
             "note": convergence_note(self),
             "mission": self.mission,
             "config": {
