@@ -469,6 +469,7 @@ JSON_KEYS = [
     "maximum_held",
     "z_true_second",
     "second_fraction",
+    "z_true_flat",
     "note",
     "mission",
     "config",

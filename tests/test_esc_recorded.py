@@ -120,7 +120,7 @@ def _sparse_cast():
     """Argo-like levels 10 m apart: the gradient is flat (0.5 °C/m) from 20 to 30 m."""
     levels = np.array([0.0, 10.0, 20.0, 30.0, 40.0, 60.0])
     temp = np.array([20.0, 19.0, 16.0, 11.0, 9.0, 8.0])
-    z = np.arange(0.0, 60.0, 0.5)
+    z = np.arange(0.25, 60.0, 0.5)  # on the 0.5 m bin centres
     return field_from_cast(z, np.interp(z, levels, temp), name="sparse")
 
 
@@ -143,8 +143,21 @@ def test_sparse_cast_holds_the_middle_and_says_the_data_cannot_do_better():
     # the 1 m-binned maximum of a linear segment is its middle, 25 m; Ẑ_MAF within 0.5 m
     assert abs(s["z_hat_maf_final"] - 25.0) < 0.5
     assert s["z_true_global"] == pytest.approx(25.0, abs=0.5) and s["maximum_held"] == "global"
-    if not s["converged"]:  # the field's own truth is an edge of the flat layer
-        assert "is flat from" in s["note"] and "sparse levels" in s["note"]
+    # the truth of a tied maximum is the middle of the tie (was its rounding-favoured end)
+    assert s["z_true"] == pytest.approx(25.0, abs=0.3) and s["converged"]
+    assert s["z_true_flat"] == pytest.approx([20.75, 29.25]) and s["note"] is None
+
+
+def test_flat_maximum_note_when_the_estimate_wanders_in_it():
+    from ctdkit.esc.recorded import convergence_note
+
+    f = _sparse_cast()
+    # ESC from 21 m, run too short to settle: the note names the flat layer
+    r = replay(f, recorded_config(f, dt=0.01), mission="esc", start_depth=21.0, duration=60.0)
+    note = convergence_note(r)
+    if note is not None:
+        assert "flat from 20.75 to 29.25 m" in note
+    assert r.summary()["second_fraction"] is None or r.summary()["second_fraction"] < 0.8
 
 
 def test_restarted_esc_does_not_drift_on_a_constant_gradient():

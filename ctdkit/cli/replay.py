@@ -44,6 +44,7 @@ JSON_KEYS = (
     "maximum_held",
     "z_true_second",
     "second_fraction",
+    "z_true_flat",
     "note",
     "mission",
     "config",
@@ -150,6 +151,13 @@ def run(args: argparse.Namespace) -> int:
         save(plot_replay(result), args.plot)
     if summary["note"] is not None:
         print(f"ctdkit replay: not converged: {summary['note']}", file=sys.stderr)
+    if summary["z_true_flat"] is not None:
+        top, bottom = summary["z_true_flat"]
+        print(
+            f"ctdkit replay: the largest gradient is flat from {top:.2f} to {bottom:.2f} m "
+            "(sparse levels): the data place the thermocline in that layer, not at a depth",
+            file=sys.stderr,
+        )
     if (summary["second_fraction"] or 0.0) >= NEAR_EQUAL:
         print(
             f"ctdkit replay: two near-equal maxima: {summary['z_true_global']:.2f} m and "

@@ -148,7 +148,11 @@ class Field:
 
         A recorded cast's largest gradient may sit outside the mission limits
         (a surface artefact above ``z_top``, a deep step below ``z_bottom``);
-        the tracker can only be judged against the maximum it can reach.
+        the tracker can only be judged against the maximum it can reach.  A
+        maximum shared by a run of depths (the linear segment between two
+        levels of a sparse cast) is placed at the run's middle, the convention
+        of a 1 m-binned maximum, not at whichever end rounding favours (a
+        static cast; a T(z, t) keeps the first maximum of each row).
 
         Examples
         --------
@@ -165,7 +169,9 @@ class Field:
         g = np.where(keep[None, :], g, -np.inf)
         k = np.argmax(g, axis=-1)
         gt = np.take_along_axis(g, k[:, None], axis=-1)[:, 0]
-        return replace(self, z_true=z[k], g_true=gt)
+        if self.times.size > 1:  # T(z, t): the tracker tables pin this truth (issue #16 item 5)
+            return replace(self, z_true=z[k], g_true=gt)
+        return replace(self, z_true=np.array([_middle_of_tie(z, g[0])]), g_true=gt)
 
     def truth(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Depth [m] and value [°C/m] of the maximum gradient at times ``t`` [s]."""
@@ -182,6 +188,18 @@ def _grid(z_range: tuple[float, float], dz: float) -> FloatArray:
         raise ValueError(f"z_range must be (shallow, deep) with deep > shallow; found {z_range}")
     n = int(np.ceil((hi - lo) / dz - 1e-9)) + 1
     return np.asarray(lo + dz * np.arange(n), dtype=np.float64)
+
+
+def _middle_of_tie(z: FloatArray, g: FloatArray, rtol: float = 1e-9) -> float:
+    """Depth [m] of the maximum of ``g``; the middle of a contiguous run of tied maxima."""
+    k = int(np.argmax(g))
+    tie = g >= g[k] - rtol * abs(g[k])
+    a = b = k
+    while a > 0 and tie[a - 1]:
+        a -= 1
+    while b + 1 < g.size and tie[b + 1]:
+        b += 1
+    return float((z[a] + z[b]) / 2)
 
 
 def _table_truth(z: FloatArray, temperature: FloatArray) -> tuple[FloatArray, FloatArray]:

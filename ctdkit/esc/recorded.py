@@ -44,6 +44,7 @@ __all__ = [
     "TruthFlags",
     "convergence_note",
     "default_time_scale",
+    "flat_maximum",
     "maxima",
     "plateau",
     "recorded_config",
@@ -294,13 +295,41 @@ def maxima(
     if peaks.size == 0 or not math.isfinite(z_end):
         return z_g, y_g, z_g, y_g
     z_l = float(peaks[np.argmin(np.abs(peaks - z_end))])
-    if abs(z_l - z_g) <= 1.0:
+    if top - 1.0 <= z_l <= bottom + 1.0:  # on the global maximum (or its flat layer)
         z_l = z_g
     return z_g, y_g, z_l, float(np.interp(z_l, z, y))
 
 
+def flat_maximum(field: Field, config: ESCConfig, t: float = 0.0) -> tuple[float, float] | None:
+    """The layer [m] over which the largest measured gradient is flat, when wider than 2 A2.
+
+    Within it (the linear segment between two levels of a sparse cast) the
+    dithered sensors measure the same gradient everywhere: the ESC has nothing
+    to climb and the data do not place the maximum better than the layer.
+    Same gradient and limits as :func:`maxima`; None for a peak narrower than
+    the dither's peak-to-peak excursion 2 A2.
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_cast
+    >>> z = np.arange(0.25, 60.0, 0.5)
+    >>> f = field_from_cast(z, np.interp(z, [0, 10, 20, 30, 40], [20, 19, 16, 11, 9]))
+    >>> flat_maximum(f, ESCConfig())
+    (20.75, 29.25)
+    """
+    z, y = sensor_gradient_profile(field, config.dist, t)
+    inside = (z >= config.z_top) & (z <= config.z_bottom)
+    if not inside.any() or not np.max(y[inside]) > 0:
+        return None
+    top, bottom = plateau(z[inside], y[inside])
+    return (top, bottom) if bottom - top > 2 * config.a2 else None
+
+
 def second_maximum(field: Field, config: ESCConfig, t: float = 0.0) -> tuple[float, float]:
     """The largest local maximum of the measured gradient more than 1 m from the global one.
+
+    "From the global one" counts from its flat layer (:func:`plateau`) when it
+    has one.
 
     Same gradient and limits as :func:`maxima`; local maxima above a third of
     the global one, merged within 1 m.
@@ -324,8 +353,9 @@ def second_maximum(field: Field, config: ESCConfig, t: float = 0.0) -> tuple[flo
     if z.size == 0 or not np.max(y) > 0:
         return math.nan, math.nan
     z_g, y_g, _, _ = maxima(field, config, math.nan, t)
+    top, bottom = plateau(z, y)
     peaks = _local_maxima(z, y, y_g / 3.0)
-    peaks = peaks[np.abs(peaks - z_g) > 1.0]
+    peaks = peaks[(peaks < top - 1.0) | (peaks > bottom + 1.0)]
     if peaks.size == 0:
         return math.nan, math.nan
     values = np.interp(peaks, z, y)
@@ -385,8 +415,9 @@ def convergence_note(result: Any) -> str | None:
                 "profile-first mission"
             )
     zm = float(m.z_hat_maf_final)
-    top, bottom = plateau(z[inside], y[inside])
-    if bottom - top > 2 * cfg.a2 and top - 0.5 <= zm <= bottom + 0.5:
+    flat = flat_maximum(result.field, cfg, float(s["time"].values[-1]))
+    top, bottom = flat if flat is not None else (math.nan, math.nan)
+    if top - 0.5 <= zm <= bottom + 0.5:
         return (
             f"the largest gradient {g_max:.3g} °C/m is flat from {top:.2f} to {bottom:.2f} m "
             f"(sparse levels: the data do not place the maximum within that layer); "

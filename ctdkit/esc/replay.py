@@ -43,6 +43,7 @@ from ctdkit.esc.recorded import (
     NO_GRADIENT,
     convergence_note,
     default_time_scale,
+    flat_maximum,
     maxima,
     recorded_config,
     recorded_duration,
@@ -133,14 +134,18 @@ class ReplayResult:
         (the largest other local maximum more than 1 m away and its gradient
         over the global one, None when there is none; from
         :data:`~ctdkit.esc.recorded.NEAR_EQUAL` (0.8) on, which step is "the"
-        maximum depends on the scale it is measured at), ``note`` (why it did not settle, or
-        None), ``mission`` and ``config`` (every ESCConfig parameter, the
-        mission, duration and start depth).
+        maximum depends on the scale it is measured at), ``z_true_flat``
+        (``[top, bottom]`` [m] of the layer over which the largest gradient is
+        flat when wider than 2 A2 — a sparse cast's segment between two
+        levels, :func:`~ctdkit.esc.recorded.flat_maximum` — else None),
+        ``note`` (why it did not settle, or None), ``mission`` and ``config``
+        (every ESCConfig parameter, the mission, duration and start depth).
         """
         m, s = self.metrics, self.series
         t = s["time"].values
         z_g, _, z_l, _ = maxima(self.field, self.config, m.z_hat_maf_final, float(t[-1]))
         z_2, f_2 = second_maximum(self.field, self.config, float(t[-1]))
+        flat = flat_maximum(self.field, self.config, float(t[-1]))
         esc = s["state"].values == STATE_CODES["esc"]
         lock = first_lock(t[esc], s["z_hat_maf"].values[esc], s["z_true"].values[esc])
         return {
@@ -153,6 +158,7 @@ class ReplayResult:
             "maximum_held": "global" if z_l == z_g else "local",
             "z_true_second": None if math.isnan(z_2) else z_2,
             "second_fraction": None if math.isnan(f_2) else f_2,
+            "z_true_flat": None if flat is None else list(flat),
             "note": convergence_note(self),
             "mission": self.mission,
             "config": {
