@@ -264,3 +264,31 @@ def test_real_near_equal_steps_said_on_stderr(shared_data, capsys):
     assert data["z_true_second"] == pytest.approx(6.25, abs=0.3)
     assert data["second_fraction"] == pytest.approx(0.85, abs=0.03)
     assert sum("two near-equal maxima" in ln for ln in err.splitlines()) == 1
+
+
+def test_real_lake_day_between_two_near_equal_steps(shared_data):
+    # tuning cast Sparkling Lake day 0: steps at 7.5 and 9.5 m (94 %), 2 m apart (< 2 A2):
+    # the dithered ESC settles between them (8.38 m; the 1 m-binned maximum is 8.0 m)
+    from ctdkit.io import read
+
+    ds = read(shared_data / "lake" / "Sparkling.daily.wtr").isel(cast=0)
+    field = field_from_dataset(ds)
+    s = replay(field, recorded_config(field, dt=0.01)).summary()
+    assert 7.5 < s["z_hat_maf_final"] < 9.5 and not s["converged"]
+    assert s["second_fraction"] == pytest.approx(0.94, abs=0.02)
+    assert "two near-equal maxima, 7.50 m and 9.50 m" in s["note"]
+    assert "closer than the dither resolves" in s["note"]
+
+
+def test_near_equal_note_on_a_synthetic_pair():
+    from ctdkit.esc import field_from_function
+    from ctdkit.esc.recorded import convergence_note
+
+    pair = field_from_function(
+        lambda z: 20 - 1.0 * np.tanh((z - 9) / 0.7) - 0.95 * np.tanh((z - 11) / 0.7), (0, 40)
+    )
+    cfg = recorded_config(pair, dt=0.01)
+    r = replay(pair, cfg, mission="esc", start_depth=10.0, duration=600.0)
+    # measured: Ẑ_MAF 9.64 m between the steps at 9.0 and 11.0 m, not within 0.5 m of either
+    assert not r.converged and 9.0 < r.metrics.z_hat_maf_final < 11.0
+    assert "two near-equal maxima, 9.03 m and 10.97 m (95%" in convergence_note(r)

@@ -155,7 +155,8 @@ def run(args: argparse.Namespace) -> int:
         top, bottom = summary["z_true_flat"]
         print(
             f"ctdkit replay: the largest gradient is flat from {top:.2f} to {bottom:.2f} m "
-            "(sparse levels): the data place the thermocline in that layer, not at a depth",
+            "(sparse levels or a diffuse thermocline): the data place the thermocline in "
+            "that layer, not at a depth",
             file=sys.stderr,
         )
     if (summary["second_fraction"] or 0.0) >= NEAR_EQUAL:

@@ -370,9 +370,12 @@ def convergence_note(result: Any) -> str | None:
     gradient sharper than :data:`MAX_GRADIENT` (a failed sensor: said even when
     the estimate settled on it, and ``converged`` is then False); no
     thermocline (an inversion stronger than any −dT/dz, :func:`truth_flags`); a
-    gradient below the sensor noise; no gradient where the ESC started; the
-    estimate pinned at a limit; still moving over the last three periods; or
-    settled away from the true maximum.
+    gradient below the sensor noise; no gradient where the ESC started; a
+    flat maximum wider than 2 A2 holding the estimate (:func:`flat_maximum`:
+    sparse levels, a diffuse thermocline); the estimate pinned at a limit;
+    still moving over the last three periods; settled by two near-equal
+    maxima (:func:`second_maximum` from :data:`NEAR_EQUAL` on); on a local
+    maximum; or settled away from the true maximum.
     """
     m, cfg, s = result.metrics, result.config, result.series
     z, y = sensor_gradient_profile(result.field, cfg.dist, float(s["time"].values[-1]))
@@ -420,7 +423,8 @@ def convergence_note(result: Any) -> str | None:
     if top - 0.5 <= zm <= bottom + 0.5:
         return (
             f"the largest gradient {g_max:.3g} °C/m is flat from {top:.2f} to {bottom:.2f} m "
-            f"(sparse levels: the data do not place the maximum within that layer); "
+            f"(sparse levels or a diffuse thermocline: the data do not place the maximum "
+            f"within that layer); "
             f"Ẑ_MAF {zm:.2f} m is in it, {abs(zm - (top + bottom) / 2):.2f} m from its middle"
         )
     for name, lim in (("z_top", cfg.z_top), ("z_bottom", cfg.z_bottom)):
@@ -434,6 +438,17 @@ def convergence_note(result: Any) -> str | None:
             "run longer or raise K_zeta"
         )
     z_g, _, z_l, y_l = maxima(result.field, cfg, zm, float(t[-1]))
+    z_2, f_2 = second_maximum(result.field, cfg, float(t[-1]))
+    if f_2 >= NEAR_EQUAL and min(z_g, z_2) - 0.5 <= zm <= max(z_g, z_2) + 0.5:
+        return (
+            f"the estimate settled at {zm:.2f} m by two near-equal maxima, {z_g:.2f} m and "
+            f"{z_2:.2f} m ({f_2:.0%} of the first): the data do not single out one step"
+            + (
+                f" (they are closer than the dither resolves, 2 A2 = {2 * cfg.a2:g} m)"
+                if abs(z_g - z_2) < 2 * cfg.a2
+                else ""
+            )
+        )
     if z_l != z_g and abs(zm - z_l) < 1.0:
         return (
             f"the estimate settled at {zm:.2f} m on a local maximum "
