@@ -29,6 +29,7 @@ import numpy as np
 from ctdkit._typing import FloatArray
 from ctdkit.esc.config import ESCConfig
 from ctdkit.esc.environment import Field
+from ctdkit.esc.mission import PLATEAU
 
 __all__ = [
     "DEPTH_MARGIN",
@@ -36,14 +37,19 @@ __all__ = [
     "SIGNIFICANT_FRACTION",
     "SURFACE_LAYER",
     "MAX_SPAN",
+    "MAX_GRADIENT",
     "AMBIGUITY",
     "NO_GRADIENT",
+    "NEAR_EQUAL",
     "TruthFlags",
     "convergence_note",
     "default_time_scale",
+    "flat_maximum",
     "maxima",
+    "plateau",
     "recorded_config",
     "recorded_duration",
+    "second_maximum",
     "sensor_gradient_profile",
     "truth_flags",
     "useful_range",
@@ -65,9 +71,18 @@ MIN_BOTTOM = 30.0
 ESC_TIME = 1500.0
 #: Largest gradient [°C/m] below which the water counts as unstratified (nothing to track).
 NO_GRADIENT = 1e-4
+#: Largest gradient [°C/m] a thermocline shows at the sensors' 1 m baseline: sharper
+#: is a failed sensor or a spike (the strongest in the test data is Sparkling Lake's
+#: ≈ 5 °C/m metalimnion; ocean thermoclines stay below ≈ 2 °C/m).
+MAX_GRADIENT = 20.0
 #: Two maxima of the gradient more than 1 m apart and within this fraction of
 #: each other make the true max-gradient depth ambiguous (:func:`truth_flags`).
 AMBIGUITY = 0.1
+#: A second maximum of the measured gradient, more than 1 m from the global one,
+#: reaching this fraction of it makes "the" max-gradient depth a matter of scale
+#: (:func:`second_maximum`): SBE19plus's two steps, 0.77 and 0.91 °C/m to the
+#: sensors, swap order in 1 m bins shifted by 0.25 m.
+NEAR_EQUAL = 0.8
 #: Longest default replay of a recorded T(z, t) [s]: longer records (a lake chain over
 #: months) are replayed faster than recorded (:func:`default_time_scale`).
 MAX_SPAN = 86400.0
@@ -221,14 +236,39 @@ def _local_maxima(z: FloatArray, y: FloatArray, floor: float) -> FloatArray:
     return z[np.asarray(out)]
 
 
+def plateau(z: FloatArray, y: FloatArray, fraction: float = PLATEAU) -> tuple[float, float]:
+    """Top and bottom [m] of the layer where ``y`` stays within ``fraction`` of its maximum.
+
+    Between two levels of a sparse cast (Argo at 10 dbar, a glider's thinned
+    log) the interpolated temperature is linear, so the gradient is flat over
+    the whole gap and its maximum is the layer, not a depth; its middle is
+    the convention of a 1 m-binned maximum.
+
+    Examples
+    --------
+    >>> z = np.arange(0.0, 40.0, 0.5)
+    >>> plateau(z, np.interp(z, [0, 19, 28, 40], [0.1, 0.55, 0.55, 0.2]))
+    (19.0, 28.0)
+    """
+    k = int(np.argmax(y))
+    near = y >= (1 - fraction) * y[k] if y[k] > 0 else y >= y[k]
+    a = b = k
+    while a > 0 and near[a - 1]:
+        a -= 1
+    while b + 1 < y.size and near[b + 1]:
+        b += 1
+    return float(z[a]), float(z[b])
+
+
 def maxima(
     field: Field, config: ESCConfig, z_end: float, t: float = 0.0
 ) -> tuple[float, float, float, float]:
     """The global maximum and the local maximum nearest to ``z_end`` of the measured gradient.
 
     The gradient is what the two sensors measure (:func:`sensor_gradient_profile`)
-    at time ``t``, within ``[z_top, z_bottom]``; local maxima are those above
-    a third of the global one, merged within 1 m.
+    at time ``t``, within ``[z_top, z_bottom]``; the global one is the middle
+    of its :func:`plateau` (a sparse cast's flat gradient between two
+    levels); local maxima are those above a third of it, merged within 1 m.
 
     Returns
     -------
@@ -249,25 +289,93 @@ def maxima(
     z, y = z[inside], y[inside]
     if z.size == 0:
         return (math.nan,) * 4
-    k = int(np.argmax(y))
-    z_g, y_g = float(z[k]), float(y[k])
+    top, bottom = plateau(z, y)
+    z_g, y_g = (top + bottom) / 2, float(np.max(y))
     peaks = _local_maxima(z, y, y_g / 3.0) if y_g > 0 else np.zeros(0)
     if peaks.size == 0 or not math.isfinite(z_end):
         return z_g, y_g, z_g, y_g
     z_l = float(peaks[np.argmin(np.abs(peaks - z_end))])
-    if abs(z_l - z_g) <= 1.0:
+    if top - 1.0 <= z_l <= bottom + 1.0:  # on the global maximum (or its flat layer)
         z_l = z_g
     return z_g, y_g, z_l, float(np.interp(z_l, z, y))
+
+
+def flat_maximum(field: Field, config: ESCConfig, t: float = 0.0) -> tuple[float, float] | None:
+    """The layer [m] over which the largest measured gradient is flat, when wider than 2 A2.
+
+    Within it (the linear segment between two levels of a sparse cast) the
+    dithered sensors measure the same gradient everywhere: the ESC has nothing
+    to climb and the data do not place the maximum better than the layer.
+    Same gradient and limits as :func:`maxima`; None for a peak narrower than
+    the dither's peak-to-peak excursion 2 A2.
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_cast
+    >>> z = np.arange(0.25, 60.0, 0.5)
+    >>> f = field_from_cast(z, np.interp(z, [0, 10, 20, 30, 40], [20, 19, 16, 11, 9]))
+    >>> flat_maximum(f, ESCConfig())
+    (20.75, 29.25)
+    """
+    z, y = sensor_gradient_profile(field, config.dist, t)
+    inside = (z >= config.z_top) & (z <= config.z_bottom)
+    if not inside.any() or not np.max(y[inside]) > 0:
+        return None
+    top, bottom = plateau(z[inside], y[inside])
+    return (top, bottom) if bottom - top > 2 * config.a2 else None
+
+
+def second_maximum(field: Field, config: ESCConfig, t: float = 0.0) -> tuple[float, float]:
+    """The largest local maximum of the measured gradient more than 1 m from the global one.
+
+    "From the global one" counts from its flat layer (:func:`plateau`) when it
+    has one.
+
+    Same gradient and limits as :func:`maxima`; local maxima above a third of
+    the global one, merged within 1 m.
+
+    Returns
+    -------
+    tuple of float
+        ``(z_second, fraction)``: its depth [m] and its gradient over the
+        global one [1]; ``(nan, nan)`` when there is none.
+
+    Examples
+    --------
+    >>> from ctdkit.esc import field_from_function
+    >>> two = lambda z: 20 - 0.9 * np.tanh((z - 6) / 1) - 1.0 * np.tanh((z - 14) / 1)
+    >>> [round(v, 2) for v in second_maximum(field_from_function(two, (0, 30)), ESCConfig())]
+    [6.0, 0.9]
+    """
+    z, y = sensor_gradient_profile(field, config.dist, t)
+    inside = (z >= config.z_top) & (z <= config.z_bottom)
+    z, y = z[inside], y[inside]
+    if z.size == 0 or not np.max(y) > 0:
+        return math.nan, math.nan
+    z_g, y_g, _, _ = maxima(field, config, math.nan, t)
+    top, bottom = plateau(z, y)
+    peaks = _local_maxima(z, y, y_g / 3.0)
+    peaks = peaks[(peaks < top - 1.0) | (peaks > bottom + 1.0)]
+    if peaks.size == 0:
+        return math.nan, math.nan
+    values = np.interp(peaks, z, y)
+    k = int(np.argmax(values))
+    return float(peaks[k]), float(values[k] / y_g)
 
 
 def convergence_note(result: Any) -> str | None:
     """One line saying why a replay's estimate never settled (None when it converged).
 
-    Checks, in order: no measurable gradient anywhere within the limits; no
+    Checks, in order: no measurable gradient anywhere within the limits; a
+    gradient sharper than :data:`MAX_GRADIENT` (a failed sensor: said even when
+    the estimate settled on it, and ``converged`` is then False); no
     thermocline (an inversion stronger than any −dT/dz, :func:`truth_flags`); a
-    gradient below the sensor noise; no gradient where the ESC started; the
-    estimate pinned at a limit; still moving over the last three periods; or
-    settled away from the true maximum.
+    gradient below the sensor noise; no gradient where the ESC started; a
+    flat maximum wider than 2 A2 holding the estimate (:func:`flat_maximum`:
+    sparse levels, a diffuse thermocline); the estimate pinned at a limit;
+    still moving over the last three periods; settled by two near-equal
+    maxima (:func:`second_maximum` from :data:`NEAR_EQUAL` on); on a local
+    maximum; or settled away from the true maximum.
     """
     m, cfg, s = result.metrics, result.config, result.series
     z, y = sensor_gradient_profile(result.field, cfg.dist, float(s["time"].values[-1]))
@@ -276,6 +384,13 @@ def convergence_note(result: Any) -> str | None:
     if not g_max > NO_GRADIENT:
         return (
             f"no temperature gradient between z_top {cfg.z_top:g} m and z_bottom {cfg.z_bottom:g} m"
+        )
+    if g_max > MAX_GRADIENT:
+        z_f = float(z[inside][np.argmax(y[inside])])
+        return (
+            f"the largest gradient {g_max:.3g} °C/m at {z_f:.2f} m is sharper than any "
+            f"thermocline (> {MAX_GRADIENT:g} °C/m): a failed sensor or a spike; "
+            "QC the cast first (ctdkit qc, ctdkit.prepare)"
         )
     if m.t_converge_s is not None:
         return None
@@ -303,6 +418,15 @@ def convergence_note(result: Any) -> str | None:
                 "profile-first mission"
             )
     zm = float(m.z_hat_maf_final)
+    flat = flat_maximum(result.field, cfg, float(s["time"].values[-1]))
+    top, bottom = flat if flat is not None else (math.nan, math.nan)
+    if top - 0.5 <= zm <= bottom + 0.5:
+        return (
+            f"the largest gradient {g_max:.3g} °C/m is flat from {top:.2f} to {bottom:.2f} m "
+            f"(sparse levels or a diffuse thermocline: the data do not place the maximum "
+            f"within that layer); "
+            f"Ẑ_MAF {zm:.2f} m is in it, {abs(zm - (top + bottom) / 2):.2f} m from its middle"
+        )
     for name, lim in (("z_top", cfg.z_top), ("z_bottom", cfg.z_bottom)):
         if abs(zm - lim) < 0.05:
             return f"the estimate is pinned at {name} = {lim:g} m"
@@ -314,6 +438,17 @@ def convergence_note(result: Any) -> str | None:
             "run longer or raise K_zeta"
         )
     z_g, _, z_l, y_l = maxima(result.field, cfg, zm, float(t[-1]))
+    z_2, f_2 = second_maximum(result.field, cfg, float(t[-1]))
+    if f_2 >= NEAR_EQUAL and min(z_g, z_2) - 0.5 <= zm <= max(z_g, z_2) + 0.5:
+        return (
+            f"the estimate settled at {zm:.2f} m by two near-equal maxima, {z_g:.2f} m and "
+            f"{z_2:.2f} m ({f_2:.0%} of the first): the data do not single out one step"
+            + (
+                f" (they are closer than the dither resolves, 2 A2 = {2 * cfg.a2:g} m)"
+                if abs(z_g - z_2) < 2 * cfg.a2
+                else ""
+            )
+        )
     if z_l != z_g and abs(zm - z_l) < 1.0:
         return (
             f"the estimate settled at {zm:.2f} m on a local maximum "

@@ -8,6 +8,7 @@ mission phases through the fast kernel and returns the time series as an
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, fields
@@ -36,21 +37,26 @@ from ctdkit.esc.mission import (
     profile_reference,
     transit_reference,
 )
-from ctdkit.esc.plant import Plant
+from ctdkit.esc.plant import Plant, S
 from ctdkit.esc.recorded import (
+    MAX_GRADIENT,
     NO_GRADIENT,
     convergence_note,
     default_time_scale,
+    flat_maximum,
     maxima,
     recorded_config,
     recorded_duration,
+    second_maximum,
 )
 
 __all__ = [
     "ReplayResult",
     "batch_replay",
+    "cast_leg",
     "field_from_dataset",
     "make_field",
+    "prime_highpass",
     "replay",
     "reachable_truth",
     "resolve_defaults",
@@ -106,10 +112,12 @@ class ReplayResult:
     def converged(self) -> bool:
         """True when Ẑ_MAF settled within 0.5 m of a true maximum (``t_converge_s`` is set).
 
-        Never on a field without a gradient (below 1e-4 °C/m: nothing to track).
+        Never on a field without a gradient (below 1e-4 °C/m: nothing to track)
+        nor on one whose largest gradient exceeds
+        :data:`~ctdkit.esc.recorded.MAX_GRADIENT` (20 °C/m: a failed sensor).
         """
         return self.metrics.t_converge_s is not None and bool(
-            self.metrics.max_gradient_true > NO_GRADIENT
+            NO_GRADIENT < self.metrics.max_gradient_true <= MAX_GRADIENT
         )
 
     def summary(self) -> dict[str, Any]:
@@ -122,13 +130,22 @@ class ReplayResult:
         and ``z_true_local`` (the largest maximum of the measured gradient
         within the limits, and the local maximum nearest to the final Ẑ_MAF:
         equal when the tracker holds the global one), ``maximum_held``
-        (``'global'`` or ``'local'``), ``note`` (why it did not settle, or
-        None), ``mission`` and ``config`` (every ESCConfig parameter, the
-        mission, duration and start depth).
+        (``'global'`` or ``'local'``), ``z_true_second`` and ``second_fraction``
+        (the largest other local maximum more than 1 m away and its gradient
+        over the global one, None when there is none; from
+        :data:`~ctdkit.esc.recorded.NEAR_EQUAL` (0.8) on, which step is "the"
+        maximum depends on the scale it is measured at), ``z_true_flat``
+        (``[top, bottom]`` [m] of the layer over which the largest gradient is
+        flat when wider than 2 A2 — a sparse cast's segment between two
+        levels, :func:`~ctdkit.esc.recorded.flat_maximum` — else None),
+        ``note`` (why it did not settle, or None), ``mission`` and ``config``
+        (every ESCConfig parameter, the mission, duration and start depth).
         """
         m, s = self.metrics, self.series
         t = s["time"].values
         z_g, _, z_l, _ = maxima(self.field, self.config, m.z_hat_maf_final, float(t[-1]))
+        z_2, f_2 = second_maximum(self.field, self.config, float(t[-1]))
+        flat = flat_maximum(self.field, self.config, float(t[-1]))
         esc = s["state"].values == STATE_CODES["esc"]
         lock = first_lock(t[esc], s["z_hat_maf"].values[esc], s["z_true"].values[esc])
         return {
@@ -139,6 +156,9 @@ class ReplayResult:
             "z_true_global": z_g,
             "z_true_local": z_l,
             "maximum_held": "global" if z_l == z_g else "local",
+            "z_true_second": None if math.isnan(z_2) else z_2,
+            "second_fraction": None if math.isnan(f_2) else f_2,
+            "z_true_flat": None if flat is None else list(flat),
             "note": convergence_note(self),
             "mission": self.mission,
             "config": {
@@ -204,7 +224,7 @@ def field_from_dataset(
     >>> field_from_dataset(ds, time_varying=True).times[[0, -1]].tolist()   # legs' mid-times
     [0.0, 410.0]
     """
-    from ctdkit.profile import select_leg, vertical_dim
+    from ctdkit.profile import vertical_dim
 
     check_choice(leg, "leg", ("down", "up"))
     name = str(ds.attrs.get("profile_name", ds.attrs.get("source_file", "dataset")))
@@ -215,9 +235,7 @@ def field_from_dataset(
             return _stacked_casts_field(ds, name, spacing)
         ds = ds.isel(cast=0)
     if not time_varying:
-        one = _prepared_down_leg(ds) if leg == "down" else None
-        if one is None:
-            one = select_leg(ds, "down" if leg == "down" else "up")
+        one = cast_leg(ds, leg)
         return field_from_cast(
             one["depth"].values,
             one["temperature"].values,
@@ -227,25 +245,40 @@ def field_from_dataset(
     return _yoyo_field(ds, name, spacing)
 
 
-def _prepared_down_leg(ds: xr.Dataset) -> xr.Dataset | None:
-    """The samples :func:`ctdkit.prepare` keeps of a raw cast (its down profile), or None.
+def cast_leg(ds: xr.Dataset, leg: str = "down") -> xr.Dataset:
+    """The samples of a raw cast (dim ``sample``) that a static replay bins.
 
-    None when ``prepare`` leaves the cast alone (not a raw cast) or keeps fewer
-    than two samples; then the first down leg of :func:`~ctdkit.profile.select_leg`
-    is used as before.
+    For ``leg='down'``: the down profile :func:`ctdkit.prepare` keeps (its QC
+    flags applied), when ``prepare`` recognises a raw cast and keeps at least
+    two samples; otherwise (and for ``'up'``) the first such leg of
+    :func:`~ctdkit.profile.select_leg`.  A reference computed on the cast (the
+    benchmark's 1 m-binned maximum) must use these samples: a glider file's
+    prepared down profile need not be its first leg.
+
+    Examples
+    --------
+    >>> from ctdkit.profile import make_profile
+    >>> z = np.r_[np.linspace(0, 20, 41), np.linspace(20, 0, 41)]
+    >>> cast_leg(make_profile(depth=z, temperature=20 - np.tanh(z - 10)))["depth"].size
+    40
     """
-    from ctdkit.qc.dataset import apply_flags
-    from ctdkit.qc.prepare import prepare
-    from ctdkit.qc.rules import PREPARE_FLAG
+    from ctdkit.profile import select_leg
 
-    prepared = prepare(ds)
-    if PREPARE_FLAG not in prepared.variables:
-        return None
-    kept = apply_flags(prepared)
-    good = np.flatnonzero(
-        np.isfinite(kept["depth"].values) & np.isfinite(kept["temperature"].values)
-    )
-    return kept.isel(sample=good) if good.size >= 2 else None
+    check_choice(leg, "leg", ("down", "up"))
+    if leg == "down":
+        from ctdkit.qc.dataset import apply_flags
+        from ctdkit.qc.prepare import prepare
+        from ctdkit.qc.rules import PREPARE_FLAG
+
+        prepared = prepare(ds)
+        if PREPARE_FLAG in prepared.variables:
+            kept = apply_flags(prepared)
+            good = np.flatnonzero(
+                np.isfinite(kept["depth"].values) & np.isfinite(kept["temperature"].values)
+            )
+            if good.size >= 2:
+                return kept.isel(sample=good)
+    return select_leg(ds, leg)
 
 
 def _warn_skipped(name: str, n: int, what: str) -> None:
@@ -642,6 +675,7 @@ def _run_mission(
             tr = transit_reference(run.vs[0], target, config.profile_speed, dt)
             run.run(tr.size, tr, STATE_CODES["transit"])
         run.restart_esc(run.vs[0])
+        prime_highpass(run)
     t_end = duration if config.mission_time is None else min(duration, config.mission_time)
     esc_steps = int(round(t_end / dt)) - run.k
     a, b = run.run(esc_steps, None, STATE_CODES["esc"])
@@ -655,6 +689,23 @@ def _run_mission(
             tr = np.concatenate([tr, np.full(max(run.remaining - tr.size, 0), config.z_top)])
             run.run(run.remaining, tr, STATE_CODES["surfacing"])
     return run, profiles
+
+
+def prime_highpass(run: Plant) -> None:
+    """Start a restarted ESC's high-pass filter settled on the gradient measured now.
+
+    After the profiles and the transit the ESC restarts where the vehicle
+    holds; with the filter state at zero the measured gradient y₀ enters as a
+    step, whose decaying response demodulated by A1 sin ωt moves Ẑ by
+    ≈ K_ζ A1 y₀ ω/(ω² + ω_h²) (0.8 m on a 0.56 °C/m plateau, §7.3 gains) with
+    no gradient to climb.  The filter state x of ``hp = y − ω_h x``
+    (:data:`ctdkit.esc.plant.S` ``.HPX``) is set to its steady value y₀/ω_h,
+    so a constant gradient gives ``hp = 0``.  Synthetic replays
+    (``mission='esc'``) start at rest as in ch. 6.
+    """
+    y0 = float(run.out[5, run.row - 1]) if run.row > 0 else 0.0
+    if np.isfinite(y0):
+        run.ctrl.state[S.HPX] = y0 / run.config.cutoff
 
 
 _SERIES = (
