@@ -292,3 +292,15 @@ def test_near_equal_note_on_a_synthetic_pair():
     # measured: Ẑ_MAF 9.64 m between the steps at 9.0 and 11.0 m, not within 0.5 m of either
     assert not r.converged and 9.0 < r.metrics.z_hat_maf_final < 11.0
     assert "two near-equal maxima, 9.03 m and 10.97 m (95%" in convergence_note(r)
+
+
+def test_a_smooth_peak_is_not_a_flat_maximum():
+    # the thesis parabola (eq. 6.2) is within 2 % of its top over ±2.1 m, but it has
+    # a top to climb: no flat layer, no stderr line on the README's main job
+    from ctdkit.esc import ESCConfig, make_field
+    from ctdkit.esc.recorded import flat_maximum
+
+    cfg = ESCConfig()
+    assert flat_maximum(make_field("thesis-parabola", cfg), cfg) is None
+    f = _sparse_cast()
+    assert flat_maximum(f, recorded_config(f)) == pytest.approx((20.75, 29.25))

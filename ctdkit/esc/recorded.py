@@ -44,6 +44,7 @@ __all__ = [
     "TruthFlags",
     "convergence_note",
     "default_time_scale",
+    "FLAT",
     "flat_maximum",
     "maxima",
     "plateau",
@@ -300,14 +301,22 @@ def maxima(
     return z_g, y_g, z_l, float(np.interp(z_l, z, y))
 
 
+#: Relative tolerance [-] within which the largest measured gradient counts as *flat*
+#: (:func:`flat_maximum`): a sparse cast's linear segment is constant to rounding,
+#: while a smooth peak (the thesis parabola: within 2 % of its top over ±2.1 m)
+#: stays within 0.1 % only over ±0.47 m, narrower than the dither.
+FLAT = 0.001
+
+
 def flat_maximum(field: Field, config: ESCConfig, t: float = 0.0) -> tuple[float, float] | None:
     """The layer [m] over which the largest measured gradient is flat, when wider than 2 A2.
 
     Within it (the linear segment between two levels of a sparse cast) the
     dithered sensors measure the same gradient everywhere: the ESC has nothing
     to climb and the data do not place the maximum better than the layer.
-    Same gradient and limits as :func:`maxima`; None for a peak narrower than
-    the dither's peak-to-peak excursion 2 A2.
+    Same gradient and limits as :func:`maxima`; flat means within :data:`FLAT`
+    of the largest value (a smooth peak has a top to climb); None for a layer
+    narrower than the dither's peak-to-peak excursion 2 A2.
 
     Examples
     --------
@@ -321,7 +330,7 @@ def flat_maximum(field: Field, config: ESCConfig, t: float = 0.0) -> tuple[float
     inside = (z >= config.z_top) & (z <= config.z_bottom)
     if not inside.any() or not np.max(y[inside]) > 0:
         return None
-    top, bottom = plateau(z[inside], y[inside])
+    top, bottom = plateau(z[inside], y[inside], FLAT)
     return (top, bottom) if bottom - top > 2 * config.a2 else None
 
 
