@@ -304,3 +304,19 @@ def test_a_smooth_peak_is_not_a_flat_maximum():
     assert flat_maximum(make_field("thesis-parabola", cfg), cfg) is None
     f = _sparse_cast()
     assert flat_maximum(f, recorded_config(f)) == pytest.approx((20.75, 29.25))
+
+
+def test_replay_plot_titles_with_the_file_name_not_its_path():
+    import matplotlib.pyplot as plt
+
+    from ctdkit.esc import field_from_cast
+    from ctdkit.plot import plot_replay
+
+    z = np.arange(0.25, 30.0, 0.5)
+    t = 20.0 - 2.0 * np.tanh((z - 12.0) / 2.0)
+    f = field_from_cast(z, t, name="/data/x/cast.cnv (down leg)")
+    r = replay(f, recorded_config(f, dt=0.01), duration=20.0)
+    axes = np.asarray(plot_replay(r)).ravel()
+    assert "cast.cnv (down leg)" in [ax.get_title() for ax in axes]
+    assert not any("/data/x" in ax.get_title() for ax in axes)
+    plt.close("all")

@@ -46,3 +46,19 @@ def save(drawn: Any, path: str, *, dpi: int = 120) -> str:
     finally:
         plt.close(fig)
     return path
+
+
+def short_name(name: str) -> str:
+    """A field or file name for a title: a path's folders dropped, its suffix kept.
+
+    Examples
+    --------
+    >>> short_name("/data/ctd/SBE19plus.cnv (down leg)")
+    'SBE19plus.cnv (down leg)'
+    >>> short_name("thesis-parabola")
+    'thesis-parabola'
+    """
+    from pathlib import PurePath
+
+    head, sep, tail = name.partition(" (")
+    return (PurePath(head).name or head) + sep + tail

@@ -6,6 +6,8 @@ from typing import Any
 
 import numpy as np
 
+from ctdkit.plot._save import short_name
+
 __all__ = ["plot_replay", "plot_replay_section"]
 
 
@@ -55,7 +57,7 @@ def plot_replay(result: Any, axes: Any = None) -> Any:
     z = f.depth[(f.depth >= cfg.z_top - cfg.dist) & (f.depth <= cfg.z_bottom + cfg.dist)]
     ax_p.plot(f(z, float(t[-1])), z, color="C0")
     ax_p.axhline(result.metrics.z_true, color="k", ls=":", lw=1, label="max gradient")
-    ax_p.set(xlabel="temperature [°C]", ylabel="depth [m]", title=f.name)
+    ax_p.set(xlabel="temperature [°C]", ylabel="depth [m]", title=short_name(f.name))
     ax_p.invert_yaxis()
     ax_p.legend(loc="lower right", fontsize="small")
     ax_z.plot(t, s["z"], lw=0.6, color="0.6", label="z (vehicle)")
@@ -135,7 +137,7 @@ def plot_replay_section(result: Any, axes: Any = None) -> Any:
     ax_s.plot(tt, s["z_hat_maf"], lw=1.5, color="m", label="Ẑ_MAF")
     ax_s.plot(tt, s["z_true"], lw=1.2, color="k", ls="--", label="true max-gradient depth")
     ax_s.set(ylabel="depth [m]", ylim=(float(z[-1]), float(z[0])))
-    ax_s.set_title(f.name, fontsize="medium")
+    ax_s.set_title(short_name(f.name), fontsize="medium")
     ax_s.legend(loc="lower left", fontsize="small", ncol=3)
     ax_g.plot(tt[::step], s["y"].values[::step], lw=0.5, color="C0", label="measured y")
     ax_g.plot(tt, s["max_gradient_true"], lw=1, color="k", ls="--", label="true maximum")
