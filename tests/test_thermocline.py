@@ -917,6 +917,24 @@ def test_restart_policy_keeps_smooth_casts_of_another_shape_and_rescues_bad_firs
     assert fit.rmse[0] < 0.011
 
 
+def test_column_stage_restarts_allow_the_shape_misfit(monkeypatch):
+    import ctdkit.thermocline.batch as batch
+
+    # tanh casts: the column fit (peak held in the peak fit's thermocline) misses the sech²
+    # shape by more than twice the noise on every cast, so under the noise rule alone
+    # (COLUMN_SHAPE None) every column runs its five width pairs (57 column iterations per
+    # cast); with the shape's misfit allowed (SHAPE) one start (16), the same optimum
+    # (every parameter within 1e-4, measured 7e-5 m)
+    z, t = _tanh_casts(60, np.random.default_rng(4))
+    peak = fit_arrays(z, t, column=False).n_iter
+    shape = fit_arrays(z, t)
+    monkeypatch.setattr(batch, "COLUMN_SHAPE", None)
+    noise = fit_arrays(z, t)
+    assert np.mean(shape.n_iter - peak) < 0.4 * np.mean(noise.n_iter - peak)
+    assert (shape.column_status == 0).all() and (noise.column_status == 0).all()
+    np.testing.assert_allclose(shape.values, noise.values, atol=1e-4)
+
+
 def test_blocks_and_threads_do_not_change_the_result():
     rng = np.random.default_rng(11)
     z = np.arange(0.0, 100.0, 1.0)

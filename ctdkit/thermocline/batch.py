@@ -626,6 +626,9 @@ COLUMN_EXTEND = 2
 #: of the column stage on the tanh benchmark casts 0.6 -> 0.15 s per 1000, the tuning
 #: table's column figures within two profiles of all 25).
 COLUMN_STARTS = 5
+#: The column stage's restarts allow the misfit of the model's shape
+#: (:func:`~ctdkit.thermocline.solver.restart_cases` with ``shape=True``), as the peak stage's.
+COLUMN_SHAPE = True
 #: Parameters the two-stage fit takes from the peak (window) stage; all others come
 #: from the column stage.
 PEAK_STAGE = ("z_max_gradient", "max_gradient")
@@ -714,7 +717,9 @@ def _column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held):
     best = None
     for k, g in enumerate(guesses):
         sub = starts[:COLUMN_STARTS] if k == 0 else starts[:1]
-        fit = nonlinear_fit(mdl, zc, tc, wc, g, zlo, hi, lm, sub, restart, peak=held)
+        fit = nonlinear_fit(
+            mdl, zc, tc, wc, g, zlo, hi, lm, sub, restart, peak=held, shape=COLUMN_SHAPE
+        )
         if best is None:
             best = list(fit)
             continue

@@ -515,12 +515,15 @@ def _start_thetas(model, g: Guess, factors) -> FloatArray:
     return np.where(np.isfinite(theta0), theta0, 0.0)
 
 
-def restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak=None) -> np.ndarray:
+def restart_cases(
+    model, g, t, w, cost, theta, zlo, zhi, restart, peak=None, shape=None
+) -> np.ndarray:
     r"""Casts whose first fit is bad enough to run the further starts (a boolean mask).
 
     Every fit: the RMSE exceeds ``restart`` noise levels σ (:func:`_cast_noise`, from the
     second differences of all the cast's levels).  A free fit (``peak`` None) also needs
-    one of
+    one of the two below; a held fit with ``shape`` True (the column stage, whose peak is
+    held inside the peak fit's thermocline) the first:
 
     * the RMSE exceeds :math:`\sqrt{(\mathrm{restart}\,σ)^2 + (\mathrm{SHAPE}\,ΔT)^2}`:
       the noise plus the misfit of the model's shape (:data:`SHAPE` of the drop ΔT across
@@ -536,9 +539,9 @@ def restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak=None) -> 
         ms = cost / np.maximum(w.sum(-1), 1e-300)
         lim = (restart * _cast_noise(g, t, w)) ** 2
         bad = ~(ms <= lim)
-        if peak is None:
+        if peak is None if shape is None else shape:
             far = ~(ms <= lim + (SHAPE * g.delta_t) ** 2)
-            if model.peak_index is not None:
+            if peak is None and model.peak_index is not None:
                 zk = theta[:, model.peak_index]
                 h = HOLD * np.maximum(g.spacing, 1.0)
                 far |= ~(np.abs(zk - np.clip(g.z_anchor, zlo, zhi)) <= h)
@@ -546,8 +549,11 @@ def restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak=None) -> 
     return bad
 
 
-def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None):
-    """Multi-start Levenberg–Marquardt of the casts of a fit window; values, errors, RSS, status."""
+def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None, shape=None):
+    """Multi-start Levenberg–Marquardt of the casts of a fit window; values, errors, RSS, status.
+
+    ``peak`` (low, high) holds the peak; ``shape`` is :func:`restart_cases`'.
+    """
     n = z.shape[0]
     lo, hi = model.bounds(zlo, zhi, g.spacing)
     if peak is not None:  # the gradient peak held in [peak[0], peak[1]]
@@ -562,7 +568,7 @@ def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None)
         again = np.arange(n)
         if restart is not None:
             again = np.flatnonzero(
-                restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak)
+                restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak, shape)
             )
         if again.size:
             k = len(starts) - 1
