@@ -300,8 +300,9 @@ def test_batched_lm_matches_scipy_least_squares(name):
             for c, h in ((18.0, 1.5), (25.0, 3.0), (31.0, 2.0))
         ]
     )
+    # peak_models=(): the six-parameter fit's own peak (not a sigmoid's refinement)
     opts = dict(window=None, column=False, anchor=None, starts=(1.0,), max_rmse=None)
-    fit = fit_arrays(z, casts, name, ftol=1e-12, xtol=1e-12, **opts)
+    fit = fit_arrays(z, casts, name, ftol=1e-12, xtol=1e-12, peak_models=(), **opts)
     g = initial_guess(z, casts)
     theta0 = mdl.guess(g)
     zlo, zhi = np.zeros(3), np.full(3, z[-1])

@@ -8,7 +8,7 @@ import warnings
 import numpy as np
 import pytest
 import xarray as xr
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import ctdkit
@@ -554,7 +554,10 @@ def test_held_peaks_stay_by_the_binned_maximum():
             t = t - rng.uniform(0.3, 0.8) / 2 * (1 + np.tanh((z - z0 - gaps[: j + 1].sum()) / h))
         casts.append(t + rng.normal(0.0, 0.003, z.size))
     t = np.stack(casts)
-    held, free = fit_arrays(z, t, column=False), fit_arrays(z, t, anchor=None, column=False)
+    # the six-parameter peaks (peak_models=(): no sigmoid refinement, see
+    # test_sigmoid_peak_refinement_*)
+    opts = dict(column=False, peak_models=())
+    held, free = fit_arrays(z, t, **opts), fit_arrays(z, t, anchor=None, **opts)
     assert not (free.status == 6).any()
     h = held.status == 6
     assert 8 <= h.sum() <= 20, h.sum()
@@ -884,7 +887,7 @@ def test_restart_policy_keeps_smooth_casts_of_another_shape_and_rescues_bad_firs
     # (measured 57 of 60), and the peaks are those of every start to 1e-3 m but on one cast
     # (1.0 m apart; 25 starts lower its RMSE by 5 %, 0.063 -> 0.060 °C)
     z, t = _tanh_casts(60, np.random.default_rng(3))
-    opts = dict(anchor=None, column=False)
+    opts = dict(anchor=None, column=False, peak_models=())  # the six-parameter peaks
     one = fit_arrays(z, t, starts=(1.0,), **opts)
     auto = fit_arrays(z, t, **opts)
     every = fit_arrays(z, t, restart=None, **opts)
@@ -949,3 +952,78 @@ def test_blocks_and_threads_do_not_change_the_result():
         got = fit_arrays(z, t, **kw)
         np.testing.assert_allclose(got.values, ref.values, rtol=1e-9, atol=1e-9)
         np.testing.assert_array_equal(got.status, ref.status)
+
+
+def test_sigmoid_peak_refinement_takes_the_shape_of_the_cast():
+    # tanh and logistic thermoclines (one family) between linear layers, σ = 0.01 °C: the
+    # six-parameter peak is biased by its parabolic gradient arcs (measured 3 of 40 more
+    # than 0.25 m from the true maximum gradient, median 0.12 m); the tanh window fit is
+    # clearly better supported (AIC) and gives the peak on every cast, within 0.1 m
+    # (measured 0.03 m);
+    # the other parameters are the six-parameter stages' (unchanged)
+    rng = np.random.default_rng(7)
+    n, z = 40, np.arange(200.0)
+    kind = np.where(np.arange(n) % 2 == 0, "tanh", "logistic")
+    t, true = np.empty((n, z.size)), np.empty(n)
+    fine = np.arange(0.0, 200.0, 0.001)
+    for i in range(n):
+        prof = SigmoidProfile(
+            kind=kind[i],
+            z0=rng.uniform(20, 150),
+            h=rng.uniform(1.0, 8.0),
+            t0=20.0,
+            delta_t=rng.uniform(2, 8),
+            g_mixed=rng.uniform(0, 0.01),
+            g_deep=rng.uniform(0, 0.03),
+        )
+        t[i] = prof.temperature(z) + rng.normal(0.0, 0.01, z.size)
+        true[i] = fine[np.argmax(prof.gradient(fine))]
+    fit, six = fit_arrays(z, t), fit_arrays(z, t, peak_models=())
+    i = fit.names.index("z_max_gradient")
+    assert (fit.peak_model == "tanh").all() and (six.peak_model == "six-parameter").all()
+    assert np.abs(fit.values[:, i] - true).max() < 0.1
+    assert (np.abs(six.values[:, i] - true) > 0.25).sum() >= 2
+    other = [j for j, k in enumerate(fit.names) if k not in ("z_max_gradient", "max_gradient")]
+    np.testing.assert_allclose(fit.values[:, other], six.values[:, other], atol=0.05)
+    # the sigmoid's RMSE is the noise; the six-parameter's 2-9 noise levels
+    assert np.median(fit.rmse_peak) < 0.012 < np.median(six.rmse_peak)
+    # the API and the JSON say which model gave the peak
+    one = fit_thermocline(z, t[0])
+    assert one.peak_model == "tanh" and one.summary()["peak_model"] == "tanh"
+    with pytest.raises(ValueError, match="peak_models must be one of"):
+        fit_arrays(z, t[:1], peak_models=("cubic",))
+
+
+def test_sigmoid_peak_refinement_keeps_the_six_parameter_peak_of_its_own_casts():
+    # casts of the six-parameter model itself (σ = 0.01 °C): no sigmoid is better
+    # supported, the peaks are the six-parameter fit's bit for bit
+    rng = np.random.default_rng(5)
+    z, t, _ = _random_six(200, rng)
+    noisy = t + rng.normal(0.0, 0.01, t.shape)
+    fit, six = fit_arrays(z, noisy), fit_arrays(z, noisy, peak_models=())
+    ok = fit.success
+    assert ok.mean() > 0.9 and (fit.peak_model[ok] == "six-parameter").mean() >= 0.99
+    same = fit.peak_model == "six-parameter"
+    np.testing.assert_array_equal(fit.values[same], six.values[same])
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    st.sampled_from(["tanh", "logistic"]),
+    st.floats(0.3, 10.0),
+    st.floats(0.5, 8.0),
+    st.floats(0.0, 0.05),
+    st.floats(0.0, 0.05),
+)
+def test_sigmoid_maximum_gradient_matches_a_fine_grid(kind, h, dt, gm, gd):
+    # the two-level grid (0.1 h, then 0.01 h) of SigmoidModel.derived finds the maximum of
+    # G that a 0.0005 h grid over z0 ± 3 h finds, to 1e-3 h (the vertex of a parabola
+    # through points 0.01 h apart, as the 601-point grid it replaces; measured 2e-4 h)
+    mdl = MODELS[kind]
+    pub = np.array([[20.0, gm, gd, dt, 50.0, h]])
+    der = mdl.derived(pub)
+    u = np.arange(-3.0, 3.0, 0.0005)
+    g = mdl.gradient(50.0 + h * u[None, :], **mdl._kw(pub))[0]
+    assume(0 < np.argmax(g) < u.size - 1)  # a maximum inside z0 ± 3 h
+    assert der[0, 2] == pytest.approx(50.0 + h * u[np.argmax(g)], abs=1e-3 * h)
+    assert der[0, 3] == pytest.approx(g.max(), rel=1e-6)

@@ -86,7 +86,7 @@ JSON_KEYS: dict[str, tuple[str, ...]] = {
 }
 JSON_KEYS["logistic"] = JSON_KEYS["tanh"]
 #: Keys every row also carries: the standard error of each parameter, then these.
-JSON_EXTRA = ("rmse_column", "n_levels", "message")
+JSON_EXTRA = ("rmse_column", "n_levels", "peak_model", "message")
 
 _UNITS = {
     "surface_temperature": "degree_Celsius",
@@ -148,7 +148,13 @@ class ThermoclineFit:
     attrs : dict
         Fit options and provenance (copied into :meth:`to_dataset`).
     rmse_peak : float or numpy.ndarray
-        RMS residual of the peak (window) stage [°C].
+        RMS residual of the peak (window) fit that gave ``z_max_gradient`` and
+        ``max_gradient`` [°C] (``peak_model``'s).
+    peak_model : str or numpy.ndarray of str
+        The model whose window fit gave ``z_max_gradient`` and ``max_gradient``:
+        of the default six-parameter fit, ``'tanh'`` where a sigmoid's window fit is
+        clearly better supported (AIC, :func:`~ctdkit.thermocline.batch.refine_peak`),
+        else the model's own name.
     rmse_column : float or numpy.ndarray
         RMS difference between the drawn model and the 1 m-binned cast from the
         shallowest level to ``z_bottom + (z_bottom - z_top)`` [°C].
@@ -177,6 +183,7 @@ class ThermoclineFit:
     cast: np.ndarray | None = None
     attrs: dict = field(default_factory=dict)
     rmse_peak: Any = np.nan
+    peak_model: Any = ""
     rmse_column: Any = np.nan
     column: Any = False
     model_params: Mapping[str, Any] | None = None
@@ -222,6 +229,7 @@ class ThermoclineFit:
             cast=cast,
             attrs=first.attrs,
             rmse_peak=cat(lambda f: f.rmse_peak),
+            peak_model=cat(lambda f: np.asarray(f.peak_model, dtype=object)),
             rmse_column=cat(lambda f: f.rmse_column),
             column=cat(lambda f: f.column),
             model_params=cat_dict(lambda f: f.model_params or f.params),
@@ -274,6 +282,7 @@ class ThermoclineFit:
             "success": self.success,
             "rmse_column": self.rmse_column,
             "n_levels": self.n,
+            "peak_model": self.peak_model,
             "message": self.message,
         }
         cast: dict[str, Any] = {
@@ -281,7 +290,7 @@ class ThermoclineFit:
             **{f"{k}_stderr": self.stderr[k] for k in pars},
             **{k: extra[k] for k in JSON_EXTRA},
         }
-        kinds = {"success": bool, "n_levels": int, "message": str}
+        kinds = {"success": bool, "n_levels": int, "message": str, "peak_model": str}
 
         def one(i: int | None) -> dict[str, Any]:
             return {
@@ -342,6 +351,11 @@ class ThermoclineFit:
                 np.asarray(getattr(self, k)),
                 {"long_name": long, "units": "degree_Celsius"},
             )
+        data["peak_model"] = (
+            dims,
+            np.asarray(self.peak_model, dtype=object),
+            {"long_name": "Model whose window fit gave z_max_gradient and max_gradient"},
+        )
         data["success"] = (dims, np.asarray(self.success), {"long_name": "Fit succeeded"})
         data["message"] = (
             dims,
@@ -427,6 +441,7 @@ _FIELDS = (
     ("model_values", True, np.float64),
     ("rmse", False, np.float64),
     ("rmse_peak", False, np.float64),
+    ("peak_model", False, object),
     ("rmse_column", False, np.float64),
     ("n", False, np.int64),
     ("status", False, np.int64),
@@ -621,6 +636,7 @@ def fit_thermocline(
         cast=cast_coord,
         attrs=attrs,
         rmse_peak=conv(vals["rmse_peak"]),
+        peak_model=str(vals["peak_model"][()]) if scalar else vals["peak_model"],
         rmse_column=conv(vals["rmse_column"]),
         column=bool(column) if scalar else column,
         model_params=drawn,

@@ -14,12 +14,25 @@ from ctdkit.thermocline.cubic import cubic_fit, cubic_max_gradient, vertex_stder
 from ctdkit.thermocline.guess import EDGE_FRACTION, Guess, guess_sorted
 from ctdkit.thermocline.models import ModelName, ThermoclineModel, get_model, param_names
 from ctdkit.thermocline.rows import sort_rows
-from ctdkit.thermocline.solver import LOSSES, Loss, has_peak, hold_peak, nonlinear_fit, width_pairs
+from ctdkit.thermocline.solver import (
+    HOLD,
+    LOSSES,
+    MISFIT,
+    Loss,
+    cast_noise,
+    has_peak,
+    hold_peak,
+    nonlinear_fit,
+    width_pairs,
+)
 
 __all__ = [
     "COLUMN_NOTES",
+    "COLUMN_SHAPE",
     "LAYER_PARAMS",
     "MAX_RMSE",
+    "AIC_TIE",
+    "PEAK_MODELS",
     "PEAK_STAGE",
     "STATUS_MESSAGES",
     "SUCCESS_CODES",
@@ -27,6 +40,7 @@ __all__ = [
     "fit_arrays",
     "min_levels",
     "n_params",
+    "refine_peak",
     "status_messages",
     "succeeded",
 ]
@@ -144,7 +158,12 @@ class BatchFit:
     n_iter : numpy.ndarray
         Iterations used (both stages).
     rmse_peak : numpy.ndarray
-        RMS residual of the peak (window) stage over its window [°C].
+        RMS residual over its window [°C] of the peak (window) fit that gave
+        ``z_max_gradient`` and ``max_gradient`` (``peak_model``'s).
+    peak_model : numpy.ndarray of str
+        The model whose window fit gave ``z_max_gradient`` and ``max_gradient``:
+        of a six-parameter fit the least-RSS window fit of the six-parameter model
+        and :data:`PEAK_MODELS` (:func:`refine_peak`); else ``model``.
     model_values : numpy.ndarray
         Parameters (``names``) of the model that is drawn: the column fit's own
         (its ``z_max_gradient`` within :data:`COLUMN_HOLD` of the reported one), or
@@ -168,6 +187,7 @@ class BatchFit:
     delta_t: FloatArray
     n_iter: np.ndarray
     rmse_peak: FloatArray
+    peak_model: np.ndarray
     model_values: FloatArray
     column_status: np.ndarray
     rmse_column: FloatArray
@@ -246,6 +266,7 @@ def fit_arrays(
     anchor: float | None = 0.1,
     max_rmse: float | None = MAX_RMSE,
     column: bool = True,
+    peak_models: tuple[str, ...] | None = None,
     chunk_size: int | None = None,
     workers: int | None = None,
 ) -> BatchFit:
@@ -329,6 +350,12 @@ def fit_arrays(
         (status 5, "poor fit"): its parameters are NaN and its RMSE is kept so the
         reason can be read.  None accepts any RMSE.  Not applied with a robust
         ``loss``, whose outliers inflate the RMSE by design.
+    peak_models : tuple of str, optional
+        Of a six-parameter fit: the models (default :data:`PEAK_MODELS`, the
+        sigmoid ``("tanh",)``) whose window fit may give ``z_max_gradient`` and
+        ``max_gradient`` instead (:func:`refine_peak`: model selection by the AIC
+        of the window fits, which have as many parameters; ``BatchFit.peak_model``
+        says which gave each peak); ``()``: the six-parameter peak.
     chunk_size : int, optional
         Casts per vectorised block; default: the batch split evenly over
         ``workers``, at most 2500 casts (memory ~ ``chunk_size · n_levels · 8``
@@ -423,6 +450,7 @@ def fit_arrays(
         anchor=None if anchor is None else check_positive(anchor, "anchor"),
         max_rmse=None if max_rmse is None else check_positive(max_rmse, "max_rmse"),
         column=bool(column),
+        peak_models=_peak_models(peak_models),
     )
     if chunk_size is None:
         split = 2 if workers is None else max(int(workers), 1)
@@ -477,6 +505,7 @@ def _fit_block(
     anchor,
     max_rmse,
     column,
+    peak_models,
 ):
     w = w[sl]
     n = t.shape[0]
@@ -511,6 +540,8 @@ def _fit_block(
     stderr = np.full((n, len(names)), np.nan)
     rmse = np.full(n, np.nan)
     iters = np.zeros(n, dtype=np.int64)
+    peak_model = np.full(n, mdl.name, dtype=object)
+    rmse_pk = np.full(n, np.nan)
     if go.size:
         held = np.zeros(go.size, dtype=bool)
         gg = g.take(go)
@@ -545,6 +576,27 @@ def _fit_block(
         st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
         st = np.where((st == _OK) & held, _HELD, st)
         status[go] = st
+        if peak_models and mdl.name == "six-parameter" and loss == "linear":
+            ok = np.flatnonzero(succeeded(st))
+            rmse_pk[go[ok]], peak_model[go[ok]] = refine_peak(
+                names,
+                zfit[go],
+                tfit[go],
+                wfit[go],
+                gg,
+                zlo[go],
+                zhi[go],
+                lm,
+                rss,
+                val,
+                se,
+                ok,
+                peak_models,
+            )
+            # a peak of another model's free fit is not held
+            st[ok[peak_model[go[ok]] != mdl.name]] = _OK
+            status[go] = st
+            values[go], stderr[go] = val, se
         if mdl.name == "three-layer":
             # maximum-gradient point: the cubic of fig. 2.6 between the fitted top and bottom
             good = go[st == _OK]
@@ -575,7 +627,8 @@ def _fit_block(
         "status": status,
         "delta_t": g.delta_t,
         "n_iter": iters,
-        "rmse_peak": rmse.copy(),
+        "rmse_peak": np.where(np.isnan(rmse_pk), rmse, rmse_pk),
+        "peak_model": peak_model,
         "model_values": values.copy(),
         "column_status": np.full(n, _SKIPPED),
         "rmse_column": np.full(n, np.nan),
@@ -605,6 +658,73 @@ def _fit_block(
             max_rmse=max_rmse,
         )
     return out
+
+
+#: Models whose window fit may give the reported peak of a six-parameter fit
+#: (:func:`refine_peak`); the sigmoids of :class:`SigmoidModel` (``tanh`` and ``logistic``
+#: are one family: ``1/(1 + exp(-x)) = (1 + tanh(x/2))/2``, so one of them).
+PEAK_MODELS = ("tanh",)
+#: AIC difference [-] by which another model's window fit must beat the six-parameter one
+#: to give the peak (Burnham & Anderson 2002, sect. 2.6: models within 2 of the best have
+#: "substantial support": the data do not tell them apart, the default model is kept).
+AIC_TIE = 2.0
+
+
+def _peak_models(models) -> tuple[str, ...]:
+    """``peak_models`` of :func:`fit_arrays` checked (a name alone: that model)."""
+    models = PEAK_MODELS if models is None else (models,) if isinstance(models, str) else models
+    for k in models:
+        check_choice(k, "peak_models", ("tanh", "logistic"))
+    return tuple(models)
+
+
+def refine_peak(names, z, t, w, g, zlo, zhi, lm, rss, val, se, rows, models=PEAK_MODELS):
+    r"""The peak of the best-supported window fit: the six-parameter model's or a sigmoid's.
+
+    Each of ``models`` (:data:`PEAK_MODELS`) is fitted (one start, the data's guess ``g``) to the
+    window of the casts ``rows`` whose six-parameter fit (``val``, ``se``: columns
+    ``names``; ``rss``) succeeded.  Equal parameter counts: the Akaike criterion
+    compares :math:`n \ln \mathrm{RSS}`.  A candidate must have converged with its
+    peak inside its thermocline and either lie no farther from the binned gradient
+    maximum (``Guess.z_anchor``) than the six-parameter peak (or within :data:`HOLD`
+    bins of it) or fit to the noise (RMSE within :data:`MISFIT` noise levels): a
+    model whose shape the cast has.  The least AIC wins, the six-parameter fit's less
+    :data:`AIC_TIE` (kept unless another is clearly better).  ``val``/``se`` get its
+    ``z_max_gradient`` and ``max_gradient`` (in place); returns the RMSE of its
+    window fit and its model's name per row.
+    """
+    i_m, i_g = names.index("z_max_gradient"), names.index("max_gradient")
+    z, t, w, g, zlo, zhi = z[rows], t[rows], w[rows], g.take(rows), zlo[rows], zhi[rows]
+    nw = np.maximum(w.sum(-1), 1e-300)
+    cand = [("six-parameter", rss[rows], val[rows, i_m], val[rows, i_g], se[rows][:, [i_m, i_g]])]
+    ok = [np.ones(rows.size, dtype=bool)]
+    h = HOLD * np.maximum(g.spacing, 1.0)
+    za = np.clip(g.z_anchor, zlo, zhi)
+    with np.errstate(invalid="ignore"):
+        near = np.maximum(np.abs(cand[0][2] - za), h)
+        noise = (MISFIT * cast_noise(g, t, w)) ** 2 * nw
+    for name in models if rows.size else ():
+        sm = get_model(name)
+        sn = param_names(sm)
+        j_m, j_g = sn.index("z_max_gradient"), sn.index("max_gradient")
+        v, e, r, c, _ = nonlinear_fit(sm, z, t, w, g, zlo, zhi, lm, ((1.0, 1.0),), None)
+        cand.append((name, r, v[:, j_m], v[:, j_g], e[:, [j_m, j_g]]))
+        with np.errstate(invalid="ignore"):
+            ok.append(c & has_peak(sm, v) & ((np.abs(v[:, j_m] - za) <= near) | (r <= noise)))
+    n = (w > 0).sum(-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        aic = np.stack(
+            [np.where(k, n * np.log(c[1]), np.inf) for c, k in zip(cand, ok, strict=True)]
+        )
+    aic[0] -= AIC_TIE  # another model must be better by more than AIC_TIE
+    best = np.argmin(np.where(np.isnan(aic), np.inf, aic), axis=0)
+    pick = np.arange(rows.size)
+    stack = [np.stack([c[i] for c in cand]) for i in range(1, 5)]
+    r, zm, gm, e = (a[best, pick] for a in stack)
+    val[rows, i_m], val[rows, i_g] = zm, gm
+    se[rows, i_m], se[rows, i_g] = e[:, 0], e[:, 1]
+    who = np.array([c[0] for c in cand], dtype=object)[best]
+    return np.sqrt(r / nw), who
 
 
 #: Depth [m] below the thermocline bottom that the column fit reaches: the larger of

@@ -564,18 +564,21 @@ class SigmoidModel(ThermoclineModel):
     def derived(self, pub):  # noqa: D102
         kw = self._kw(pub)
         z0, h = pub[:, 4:5], pub[:, 5:6]
-        # maximum of G on a fine grid around z0, refined by a parabola through 3 points
-        u = np.linspace(-3.0, 3.0, 601)
-        zz = z0 + h * u
-        g = self.gradient(zz, **kw)
-        k = np.clip(np.argmax(g, axis=-1), 1, u.size - 2)
+        # maximum of G on a grid of 0.1 h over z0 ± 3 h, then of 0.01 h around the best
+        # point (the 601 points of a 0.01 h grid over z0 ± 3 h where G has one maximum),
+        # refined by a parabola through 3 points
         rows = np.arange(pub.shape[0])
+        coarse = np.linspace(-3.0, 3.0, 61)
+        k = np.argmax(self.gradient(z0 + h * coarse, **kw), axis=-1)
+        u = coarse[k][:, None] + np.linspace(-0.1, 0.1, 21)
+        g = self.gradient(z0 + h * u, **kw)
+        k = np.clip(np.argmax(g, axis=-1), 1, u.shape[1] - 2)
         g0, g1, g2 = g[rows, k - 1], g[rows, k], g[rows, k + 1]
         den = g0 - 2 * g1 + g2
         with np.errstate(invalid="ignore", divide="ignore"):
             off = np.where(den < 0, 0.5 * (g0 - g2) / den, 0.0)
-        du = u[1] - u[0]
-        zmax = z0[:, 0] + h[:, 0] * (u[k] + off * du)
+        du = 0.01
+        zmax = z0[:, 0] + h[:, 0] * (u[rows, k] + off * du)
         gmax = g1 - 0.25 * (g0 - g2) * off
         half = 0.5 * self.factor * h[:, 0]
         return np.stack([z0[:, 0] - half, z0[:, 0] + half, zmax, gmax], axis=-1)

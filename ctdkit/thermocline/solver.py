@@ -20,6 +20,7 @@ __all__ = [
     "SHAPE",
     "STALL",
     "Loss",
+    "cast_noise",
     "has_peak",
     "hold_peak",
     "nonlinear_fit",
@@ -419,7 +420,7 @@ def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
     za = np.clip(g.z_anchor, zlo, zhi)
     with np.errstate(invalid="ignore", divide="ignore"):
         ms = rss / np.maximum(w.sum(-1), 1e-300)
-        misfit = ~(ms <= (MISFIT * _cast_noise(g, t, w)) ** 2)
+        misfit = ~(ms <= (MISFIT * cast_noise(g, t, w)) ** 2)
         away = ~(np.abs(zm - za) <= h)
     idx = np.flatnonzero(misfit & away & np.isfinite(za))
     if not idx.size:
@@ -490,7 +491,7 @@ def width_pairs(starts) -> tuple[tuple[float, float], ...]:
     return ((f[0], f[0]), *((a, b) for a in f for b in f if (a, b) != (f[0], f[0])))
 
 
-def _cast_noise(g: Guess, t: FloatArray, w: FloatArray) -> FloatArray:
+def cast_noise(g: Guess, t: FloatArray, w: FloatArray) -> FloatArray:
     """The noise of each whole cast, else (fewer than 3 levels) of its fit window."""
     return np.where(np.isfinite(g.noise), g.noise, noise_level(t, w))
 
@@ -520,7 +521,7 @@ def restart_cases(
 ) -> np.ndarray:
     r"""Casts whose first fit is bad enough to run the further starts (a boolean mask).
 
-    Every fit: the RMSE exceeds ``restart`` noise levels σ (:func:`_cast_noise`, from the
+    Every fit: the RMSE exceeds ``restart`` noise levels σ (:func:`cast_noise`, from the
     second differences of all the cast's levels).  A free fit (``peak`` None) also needs
     one of the two below; a held fit with ``shape`` True (the column stage, whose peak is
     held inside the peak fit's thermocline) the first:
@@ -537,7 +538,7 @@ def restart_cases(
     """
     with np.errstate(invalid="ignore", divide="ignore"):
         ms = cost / np.maximum(w.sum(-1), 1e-300)
-        lim = (restart * _cast_noise(g, t, w)) ** 2
+        lim = (restart * cast_noise(g, t, w)) ** 2
         bad = ~(ms <= lim)
         if peak is None if shape is None else shape:
             far = ~(ms <= lim + (SHAPE * g.delta_t) ** 2)
