@@ -223,6 +223,7 @@ def _curve_fit_loop(z, t, m: int) -> float:
 
 VARIANTS = {
     "default (peak + column stages)": {},
+    "default, six-parameter peak (peak_models=())": {"peak_models": ()},
     "peak stage only (column=False)": {"column": False},
     "one start, no hold, peak stage only": {"starts": (1.0,), "anchor": None, "column": False},
 }
@@ -255,10 +256,12 @@ def bench_batch(n: int, data) -> None:
                 + ("" if len(peaks) == 1 else f" of the {key}")
                 for key, ref in peaks.items()
             )
+            sig = np.mean(res.peak_model[res.success] != "six-parameter")
             print(
                 f"  {label}: {dt:.2f} s wall, {cpu:.2f} s CPU (load {load}); "
                 f"{single * n / dt:.1f}x the curve_fit loop; success {res.success.mean():.1%}; "
-                f"peaks within 0.25 m {within}; mean iterations {res.n_iter.mean():.0f}"
+                f"peaks within 0.25 m {within}; mean iterations {res.n_iter.mean():.0f}; "
+                f"peak from the sigmoid {sig:.1%}"
             )
 
 
