@@ -351,7 +351,11 @@ class _UphillTanh(SigmoidModel):
 
 
 def test_a_stall_at_huge_damping_is_not_converged(monkeypatch):
+    from ctdkit.thermocline import models
+
     monkeypatch.setitem(MODELS, "tanh", _UphillTanh("tanh"))
+    # the uphill Jacobian is evaluate()'s: not the fused tanh kernel's
+    monkeypatch.delitem(models.FUSED, "tanh", raising=False)
     z = np.arange(0.0, 60.0, 0.5)
     t = SigmoidProfile(z0=20.0, h=2.0).temperature(z) + 0.01 * np.sin(z)
     # ftol=0: no step is "predicted to gain nothing", so only the damping stops the cast;

@@ -87,6 +87,33 @@ def test_fused_six_parameter_normal_equations_match_the_jacobian(compiled):
     np.testing.assert_allclose(g, np.einsum("nim,nm,nm->ni", jac, w[rows], r), rtol=1e-10)
 
 
+@pytest.mark.parametrize("compiled", [False, True])
+def test_fused_tanh_normal_equations_match_the_jacobian(compiled):
+    # the one-pass tanh kernel (the sigmoid peak's fit) equals J^T W J, J^T W r of evaluate()
+    from ctdkit.thermocline import models as th
+
+    kernel = th._tanh_normal_equations_numba if compiled else th._tanh_normal_equations
+    if kernel is None:
+        pytest.skip("numba not installed")
+    mdl = MODELS["tanh"]
+    rng = np.random.default_rng(3)
+    z = np.broadcast_to(np.linspace(0.137, 59.9, 57), (3, 57))
+    pub = np.array(
+        [[20.0, 0.01, 0.03, 4.0, c, h] for c, h in ((15.0, 1.0), (30.0, 4.0), (45, 0.3))]
+    )
+    theta = mdl.from_public(pub)
+    t = mdl.temperature(z, **mdl._kw(pub)) + rng.normal(0, 0.05, z.shape)
+    w = rng.uniform(0, 2, z.shape) * (rng.uniform(size=z.shape) > 0.2)
+    rows = np.array([2, 0, 1])
+    cost, a, g = np.empty(3), np.empty((3, 6, 6)), np.empty((3, 6))
+    kernel(z, t, w, rows, theta[rows], cost, a, g)
+    f, jac = mdl.evaluate(z[rows], theta[rows])
+    r = f - t[rows]
+    np.testing.assert_allclose(cost, (w[rows] * r**2).sum(-1), rtol=1e-12)
+    np.testing.assert_allclose(a, np.einsum("nim,nm,njm->nij", jac, w[rows], jac), rtol=1e-10)
+    np.testing.assert_allclose(g, np.einsum("nim,nm,nm->ni", jac, w[rows], r), rtol=1e-10)
+
+
 def test_compiled_cast_loop_equals_the_batched_loop(monkeypatch):
     # the compiled per-cast Levenberg-Marquardt (six-parameter, linear loss) takes the same
     # steps as the batched numpy loop: same fits to rounding, same iterations and status

@@ -457,11 +457,63 @@ def _six_normal_equations(z, t, w, rows, theta, cost, a, g):
                 a[k, v, u] = a[k, u, v]
 
 
+def _tanh_normal_equations(z, t, w, rows, theta, cost, a, g):
+    """Cost, JᵀWJ and JᵀWr of the ``tanh`` model, one pass per cast (no Jacobian stored).
+
+    The Jacobian of :meth:`SigmoidModel.evaluate` (``theta`` = T0, G_m, G_d, ΔT, z0,
+    ln h), for the casts ``rows`` of ``z``/``t``/``w``; levels with ``w == 0`` are
+    skipped.  Compiled with numba when available, as :func:`_six_normal_equations`.
+    """
+    jj = np.empty(6)
+    for k in range(rows.size):
+        i = rows[k]
+        t0, gm, gd, dt, z0 = theta[k, 0], theta[k, 1], theta[k, 2], theta[k, 3], theta[k, 4]
+        h = np.exp(theta[k, 5])
+        c = 0.0
+        for u in range(6):
+            g[k, u] = 0.0
+            for v in range(6):
+                a[k, u, v] = 0.0
+        for m in range(z.shape[1]):
+            wm = w[i, m]
+            if wm == 0.0:
+                continue
+            zz = z[i, m]
+            x = (zz - z0) / h
+            th = np.tanh(x)
+            sv = 0.5 * (1.0 + th)
+            ds = 0.5 * (1.0 - th * th)
+            dfds = (gm - gd) * zz - dt
+            r = t0 - ((1.0 - sv) * gm + sv * gd) * zz - dt * sv - t[i, m]
+            jj[0] = 1.0
+            jj[1] = -(1.0 - sv) * zz
+            jj[2] = -sv * zz
+            jj[3] = -sv
+            jj[4] = -dfds * ds / h
+            jj[5] = -dfds * ds * x
+            c += wm * r * r
+            for u in range(6):
+                wj = wm * jj[u]
+                g[k, u] += wj * r
+                for v in range(u + 1):
+                    a[k, u, v] += wj * jj[v]
+        cost[k] = c
+        for u in range(6):
+            for v in range(u):
+                a[k, v, u] = a[k, u, v]
+
+
 _six_normal_equations_numba = njit(_six_normal_equations)
+_tanh_normal_equations_numba = njit(_tanh_normal_equations)
 #: Fused cost/normal-equation kernels by model (linear loss; numpy path otherwise).
-FUSED = (
-    {} if _six_normal_equations_numba is None else {"six-parameter": _six_normal_equations_numba}
-)
+FUSED = {
+    k: f
+    for k, f in (
+        ("six-parameter", _six_normal_equations_numba),
+        ("tanh", _tanh_normal_equations_numba),
+    )
+    if f is not None
+}
 
 
 class SigmoidModel(ThermoclineModel):
