@@ -300,8 +300,9 @@ def test_batched_lm_matches_scipy_least_squares(name):
             for c, h in ((18.0, 1.5), (25.0, 3.0), (31.0, 2.0))
         ]
     )
+    # peak_models=(): the six-parameter fit's own peak (not a sigmoid's refinement)
     opts = dict(window=None, column=False, anchor=None, starts=(1.0,), max_rmse=None)
-    fit = fit_arrays(z, casts, name, ftol=1e-12, xtol=1e-12, **opts)
+    fit = fit_arrays(z, casts, name, ftol=1e-12, xtol=1e-12, peak_models=(), **opts)
     g = initial_guess(z, casts)
     theta0 = mdl.guess(g)
     zlo, zhi = np.zeros(3), np.full(3, z[-1])
@@ -350,7 +351,11 @@ class _UphillTanh(SigmoidModel):
 
 
 def test_a_stall_at_huge_damping_is_not_converged(monkeypatch):
+    from ctdkit.thermocline import models
+
     monkeypatch.setitem(MODELS, "tanh", _UphillTanh("tanh"))
+    # the uphill Jacobian is evaluate()'s: not the fused tanh kernel's
+    monkeypatch.delitem(models.FUSED, "tanh", raising=False)
     z = np.arange(0.0, 60.0, 0.5)
     t = SigmoidProfile(z0=20.0, h=2.0).temperature(z) + 0.01 * np.sin(z)
     # ftol=0: no step is "predicted to gain nothing", so only the damping stops the cast;
