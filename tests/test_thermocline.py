@@ -1054,3 +1054,17 @@ def test_sigmoid_maximum_gradient_matches_a_fine_grid(kind, h, dt, gm, gd):
     assume(0 < np.argmax(g) < u.size - 1)  # a maximum inside z0 ± 3 h
     assert der[0, 2] == pytest.approx(50.0 + h * u[np.argmax(g)], abs=1e-3 * h)
     assert der[0, 3] == pytest.approx(g.max(), rel=1e-6)
+
+
+def test_cli_plot_title_names_the_file_and_the_cast():
+    import argparse
+
+    import xarray as xr
+
+    from ctdkit.cli.fit import _title
+
+    ds = xr.Dataset({"time": ((), np.datetime64("2009-08-10T10:00"))})
+    args = argparse.Namespace(file="/data/lake/Sparkling.daily.wtr", cast=100, profile=None)
+    assert _title(args, ds) == "Sparkling.daily.wtr, cast 100 (2009-08-10 10:00)"
+    args = argparse.Namespace(file=None, cast=None, profile="tanh")
+    assert _title(args, xr.Dataset()) == "tanh"

@@ -102,6 +102,18 @@ def _fit(ds: Any, args: argparse.Namespace) -> ThermoclineFit:
     return ThermoclineFit.concat(parts)
 
 
+def _title(args: argparse.Namespace, ds: Any) -> str:
+    """The plot's title: the file name, and the cast (with its time) chosen by ``--cast``."""
+    title = Path(args.file).name if args.file else str(args.profile)
+    if getattr(args, "cast", None) is None:
+        return title
+    title += f", cast {args.cast}"
+    t = ds["time"].values if "time" in ds.variables and ds["time"].size == 1 else None
+    if t is not None and np.issubdtype(t.dtype, np.datetime64) and not np.isnat(t.ravel()[0]):
+        title += f" ({np.datetime_as_string(t.ravel()[0], unit='m').replace('T', ' ')})"
+    return title
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit fit``."""
     check_out(args)
@@ -123,7 +135,7 @@ def run(args: argparse.Namespace) -> int:
             raise ValueError("--plot draws one cast: choose it with --cast N")
         from ctdkit.plot import plot_thermocline_fit, save
 
-        title = Path(args.file).name if args.file else args.profile
+        title = _title(args, ds)
         save(plot_thermocline_fit(out["depth"], out[args.variable], fit, title=title), args.plot)
     if args.json:
         emit_json(summary)
