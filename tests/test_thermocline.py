@@ -1068,3 +1068,20 @@ def test_cli_plot_title_names_the_file_and_the_cast():
     assert _title(args, ds) == "Sparkling.daily.wtr, cast 100 (2009-08-10 10:00)"
     args = argparse.Namespace(file=None, cast=None, profile="tanh")
     assert _title(args, xr.Dataset()) == "tanh"
+
+
+@pytest.mark.parametrize(("flag", "expected"), [((), True), (("--no-prepare",), False)])
+def test_cli_no_prepare_reaches_fit_thermocline(monkeypatch, capsys, flag, expected):
+    import ctdkit.cli.fit as cli_fit
+    from ctdkit.cli import main
+
+    seen = {}
+
+    def spy(ds, **kw):
+        seen.update(kw)
+        return fit_thermocline(ds, **kw)
+
+    monkeypatch.setattr(cli_fit, "fit_thermocline", spy)
+    assert main(["fit", "--profile", "tanh", "--json", *flag]) == 0
+    assert seen["prepare"] is expected
+    assert json.loads(capsys.readouterr().out)["success"] is True

@@ -51,6 +51,14 @@ def register(sub: Any) -> None:
         "--plot", metavar="PNG", help="draw the cast, the fit, the gradient and the residuals"
     )
     p.add_argument("--out", metavar="OUT.nc", help="write the fitted parameters to netCDF")
+    p.add_argument(
+        "--no-prepare",
+        dest="prepare",
+        action="store_false",
+        help="fit the samples as read (after their QC flags): skip ctdkit.prepare's "
+        "bad-sample rules on a raw cast (in air, pressure glitches, stuck values); "
+        "fit_thermocline(prepare=False)",
+    )
     add_overwrite(p)
     add_common(p)
     p.set_defaults(func=run)
@@ -90,14 +98,18 @@ def _fit(ds: Any, args: argparse.Namespace) -> ThermoclineFit:
     """Fit every cast; a long batch on a terminal in chunks, with a progress bar."""
     n = ds.sizes.get("cast", 1) if "cast" in ds["temperature"].dims else 1
     if n <= PROGRESS_CASTS or not sys.stderr.isatty():
-        return fit_thermocline(ds, model=args.model, variable=args.variable)
+        return fit_thermocline(ds, model=args.model, variable=args.variable, prepare=args.prepare)
     from tqdm import tqdm
 
     parts = []
     with tqdm(total=n, unit="cast", desc="ctdkit fit", file=sys.stderr) as bar:
         for i in range(0, n, PROGRESS_CHUNK):
             chunk = ds.isel(cast=slice(i, i + PROGRESS_CHUNK))
-            parts.append(fit_thermocline(chunk, model=args.model, variable=args.variable))
+            parts.append(
+                fit_thermocline(
+                    chunk, model=args.model, variable=args.variable, prepare=args.prepare
+                )
+            )
             bar.update(chunk.sizes["cast"])
     return ThermoclineFit.concat(parts)
 
