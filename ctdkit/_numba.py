@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import threading
 from collections.abc import Callable
 from typing import Any
 
@@ -42,6 +43,10 @@ def import_numba() -> Any:
 _numba = import_numba
 
 
+#: Held while a :class:`LazyKernel` makes its dispatcher (first calls from several threads).
+_COMPILE_LOCK = threading.RLock()
+
+
 class LazyKernel:
     """``func`` compiled with ``numba.njit(cache=True, nogil=True)`` at its first call.
 
@@ -57,9 +62,10 @@ class LazyKernel:
         self._compiled: Callable[..., Any] | None = None
 
     def compiled(self) -> Callable[..., Any]:
-        """The numba dispatcher (compiles on first use)."""
-        if self._compiled is None:
-            self._compiled = import_numba().njit(cache=True, nogil=True)(self.py_func)
+        """The numba dispatcher (compiles on first use, once: threads wait for it)."""
+        with _COMPILE_LOCK:  # two threads of a batch must not make two dispatchers
+            if self._compiled is None:
+                self._compiled = import_numba().njit(cache=True, nogil=True)(self.py_func)
         return self._compiled
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:

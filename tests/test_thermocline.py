@@ -1085,3 +1085,30 @@ def test_cli_no_prepare_reaches_fit_thermocline(monkeypatch, capsys, flag, expec
     assert main(["fit", "--profile", "tanh", "--json", *flag]) == 0
     assert seen["prepare"] is expected
     assert json.loads(capsys.readouterr().out)["success"] is True
+
+
+def test_lazy_kernel_first_calls_from_threads_make_one_dispatcher(monkeypatch):
+    # fit_arrays runs two threads; their first calls of a kernel must share one
+    # dispatcher (a slow fake numba makes the race certain without the lock)
+    import time
+    import types
+    from concurrent.futures import ThreadPoolExecutor
+
+    import ctdkit._numba as nb
+
+    made = []
+
+    def njit(**_):
+        def wrap(f):
+            time.sleep(0.05)
+            made.append(f)
+            return f
+
+        return wrap
+
+    monkeypatch.setattr(nb, "import_numba", lambda: types.SimpleNamespace(njit=njit))
+    kernel = nb.LazyKernel(lambda a, b: a + b)
+    with ThreadPoolExecutor(4) as ex:
+        out = list(ex.map(lambda i: kernel(i, 1.0), range(8)))
+    assert out == [i + 1.0 for i in range(8)]
+    assert len(made) == 1
