@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ctdkit._numba import njit
 from ctdkit._typing import FloatArray
 
-__all__ = ["interp_rows", "noise_level", "sort_rows"]
+__all__ = ["INTERP_LOOP", "interp_rows", "noise_level", "sort_rows"]
 
 
 def sort_rows(z: FloatArray, t: FloatArray) -> tuple[FloatArray, FloatArray, np.ndarray]:
@@ -32,6 +33,10 @@ def interp_rows(zq: FloatArray, z: FloatArray, t: FloatArray, nvalid: np.ndarray
         return np.full(zq.shape, np.nan)
     z_min = float(z[fz].min())
     span = float(z[fz].max()) - z_min
+    if INTERP_LOOP is not None:
+        out = np.empty(zq.shape)
+        INTERP_LOOP(np.ascontiguousarray(zq), z, t, nvalid.astype(np.int64), z_min, span, out)
+        return out
     big = span + 4.0
     # searchsorted on all rows at once: row i lives in [i·big, (i+1)·big)
     key = np.where(fz, z - z_min + 1.0, span + 3.0) + big * np.arange(n)[:, None]
@@ -51,6 +56,55 @@ def interp_rows(zq: FloatArray, z: FloatArray, t: FloatArray, nvalid: np.ndarray
     lo = z[:, :1]
     hi = np.take_along_axis(z, np.maximum(nvalid - 1, 0)[:, None], axis=-1)
     return np.where((zq >= lo) & (zq <= hi), out, np.nan)
+
+
+def _interp_rows_loop(zq, z, t, nvalid, z_min, span, out):
+    """The loop of :func:`interp_rows` (numba): the same bracketing levels and formula.
+
+    So the same bits: a level counts as at or above a query when
+    ``(z - z_min + 1) + big·i <= (q - z_min + 1) + big·i``, the keys of the numpy
+    path's one ``searchsorted`` over every row (the same rounding); the rows are
+    sorted, so the count is a binary search per query.
+    """
+    n, m = z.shape
+    big = span + 4.0
+    for i in range(n):
+        off = big * i
+        # the valid levels come first; the others' key (span + 3) exceeds every query's
+        nv = 0
+        for j in range(m):
+            if np.isfinite(z[i, j]):
+                nv += 1
+            else:
+                break
+        top = max(nvalid[i] - 1, 1)
+        lo, hi = z[i, 0], z[i, max(nvalid[i] - 1, 0)]
+        for c in range(zq.shape[1]):
+            q = zq[i, c]
+            qk = q - z_min + 1.0 if np.isfinite(q) else 0.0
+            qk = min(max(qk, 0.0), span + 2.0) + off
+            a, b = 0, nv  # number of keys <= qk, in [a, b]
+            while a < b:
+                mid = (a + b) // 2
+                if (z[i, mid] - z_min + 1.0) + off <= qk:
+                    a = mid + 1
+                else:
+                    b = mid
+            k = min(max(a, 1), top)
+            z0, z1 = z[i, k - 1], z[i, k]
+            num, den = q - z0, z1 - z0
+            if den != 0.0:
+                w = num / den
+            elif num == 0.0 or num != num:  # 0/0 or NaN/0, as numpy (no ZeroDivisionError)
+                w = np.nan
+            else:
+                w = np.copysign(np.inf, num) * np.copysign(1.0, den)
+            v = t[i, k - 1] + w * (t[i, k] - t[i, k - 1])
+            out[i, c] = v if q >= lo and q <= hi else np.nan
+
+
+#: The compiled loop of :func:`interp_rows` (None without numba: the numpy path).
+INTERP_LOOP = njit(_interp_rows_loop)
 
 
 def noise_level(t: FloatArray, w: FloatArray) -> FloatArray:

@@ -1,0 +1,65 @@
+"""Compiled kernels of the thermocline fit against their numpy reference: the same bits.
+
+Each kernel moved into numba (``ctdkit/_numba.py``) keeps the numpy code it
+replaced; these tests run both on the same input (seeded, and hypothesis
+examples with duplicate depths, NaN queries and short casts) and require equal
+output, NaN where NaN.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from ctdkit.thermocline import rows
+
+needs_numba = pytest.mark.skipif(rows.INTERP_LOOP is None, reason="numba not installed")
+
+
+def _both(monkeypatch, zq, z, t, nvalid):
+    compiled = rows.interp_rows(zq, z, t, nvalid)
+    monkeypatch.setattr(rows, "INTERP_LOOP", None)
+    reference = rows.interp_rows(zq, z, t, nvalid)
+    monkeypatch.undo()
+    return compiled, reference
+
+
+def _casts(rng, n, m):
+    """Sorted casts (valid levels first, NaN after) with some duplicate depths and short rows."""
+    z = np.sort(rng.uniform(0, 50, (n, m)).round(1), axis=-1)
+    t = 20 - 0.1 * z + rng.normal(0, 0.05, z.shape)
+    nvalid = rng.integers(0, m + 1, n)
+    gone = np.arange(m)[None, :] >= nvalid[:, None]
+    z[gone], t[gone] = np.nan, np.nan
+    return z, t, nvalid
+
+
+@needs_numba
+def test_interp_rows_compiled_equals_numpy(monkeypatch):
+    rng = np.random.default_rng(5)
+    z, t, nvalid = _casts(rng, 300, 40)
+    zq = rng.uniform(-5, 55, (300, 25))
+    zq[rng.random(zq.shape) < 0.05] = np.nan
+    zq[:, 0] = z[:, 0]  # on a level, and on a duplicated one
+    a, b = _both(monkeypatch, zq, z, t, nvalid)
+    assert np.isfinite(b).sum() > 2000  # the test interpolates, not only NaN
+    np.testing.assert_array_equal(a, b)
+
+
+@needs_numba
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(1, 6),
+    m=st.integers(2, 12),
+    q=st.integers(1, 8),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_interp_rows_compiled_equals_numpy_hypothesis(n, m, q, seed):
+    rng = np.random.default_rng(seed)
+    z, t, nvalid = _casts(rng, n, m)
+    zq = np.where(rng.random((n, q)) < 0.2, np.nan, rng.uniform(-5, 55, (n, q)).round(1))
+    with pytest.MonkeyPatch.context() as mp:
+        a, b = _both(mp, zq, z, t, nvalid)
+    np.testing.assert_array_equal(a, b)
