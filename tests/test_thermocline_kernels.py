@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ctdkit.thermocline import rows
+from ctdkit.thermocline import models, rows
 
 needs_numba = pytest.mark.skipif(rows.INTERP_LOOP is None, reason="numba not installed")
 
@@ -63,3 +63,32 @@ def test_interp_rows_compiled_equals_numpy_hypothesis(n, m, q, seed):
     with pytest.MonkeyPatch.context() as mp:
         a, b = _both(mp, zq, z, t, nvalid)
     np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.skipif(models.SIX_TEMPERATURE is None, reason="numba not installed")
+def test_six_temperature_compiled_equals_numpy():
+    # to rounding: u³ is u·u·u in the kernel and numpy's pow in temperature() (<= 1 ulp)
+    rng = np.random.default_rng(8)
+    n = 400
+    zm, ha, hb = rng.uniform(10, 90, n), rng.uniform(0.5, 20, n), rng.uniform(0.5, 20, n)
+    pub = np.stack(
+        [
+            rng.uniform(5, 28, n),
+            rng.uniform(-0.01, 0.02, n),
+            rng.uniform(0.05, 2.0, n),
+            rng.uniform(0, 0.02, n),
+            zm - ha,
+            zm,
+            zm + hb,
+        ],
+        axis=-1,
+    )
+    pub[0, 4] = pub[0, 5]  # a zero width: ±inf/NaN as numpy, no ZeroDivisionError
+    z = rng.uniform(0, 120, (n, 60))
+    z[:, 0] = zm  # at the peak
+    mdl = models.MODELS["six-parameter"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ref = mdl.temperature(z, **mdl._kw(pub))
+    out = models.SIX_TEMPERATURE(z, pub, np.empty(z.shape))
+    np.testing.assert_array_equal(np.isnan(out), np.isnan(ref))
+    np.testing.assert_allclose(out, ref, rtol=1e-14, atol=1e-13)

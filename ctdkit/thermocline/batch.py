@@ -12,7 +12,13 @@ from ctdkit._typing import ArrayLike, FloatArray
 from ctdkit._validation import as_float_array, check_choice, check_positive
 from ctdkit.thermocline.cubic import cubic_fit, cubic_max_gradient, vertex_stderr
 from ctdkit.thermocline.guess import EDGE_FRACTION, Guess, guess_sorted
-from ctdkit.thermocline.models import ModelName, ThermoclineModel, get_model, param_names
+from ctdkit.thermocline.models import (
+    SIX_TEMPERATURE,
+    ModelName,
+    ThermoclineModel,
+    get_model,
+    param_names,
+)
 from ctdkit.thermocline.rows import sort_rows
 from ctdkit.thermocline.solver import (
     HOLD,
@@ -802,7 +808,11 @@ def _binned_rmse(mdl, pub, zs, ts, lo, hi):
     zb, _ = bin_mean(idx, zs, edges.size - 1)
     # the model at each bin's mean sample depth (not its centre: a bin's mean
     # temperature belongs to the mean depth of its samples)
-    model = mdl.temperature(np.where(cnt > 0, zb, 0.0), **mdl._kw(pub))
+    zb0 = np.where(cnt > 0, zb, 0.0)
+    if mdl.name == "six-parameter" and SIX_TEMPERATURE is not None:
+        model = SIX_TEMPERATURE(zb0, np.ascontiguousarray(pub), np.empty(zb0.shape))
+    else:
+        model = mdl.temperature(zb0, **mdl._kw(pub))
     with np.errstate(invalid="ignore"):
         use = (cnt > 0) & (zb >= lo[:, None] - 0.5) & (zb <= hi[:, None] + 0.5)
         d2 = np.where(use, (model - tb) ** 2, 0.0)

@@ -25,6 +25,7 @@ if TYPE_CHECKING:
 __all__ = [
     "DERIVED",
     "MODELS",
+    "SIX_TEMPERATURE",
     "ModelName",
     "SigmoidModel",
     "SixParameterModel",
@@ -457,6 +458,31 @@ def _six_normal_equations(z, t, w, rows, theta, cost, a, g):
                 a[k, v, u] = a[k, u, v]
 
 
+def _six_temperature_rows(z, pub, out):
+    """:meth:`SixParameterModel.temperature` of each cast ``i`` (``pub[i]``) at the depths ``z[i]``.
+
+    The numpy expression term by term, compiled (numba, one pass, no temporaries):
+    equal to rounding (``u³`` is ``u·u·u`` here and a ``pow`` in numpy, ≤ 1 ulp apart).
+    """
+    n, m = z.shape
+    for i in range(n):
+        t0, ga, gm, gb = pub[i, 0], pub[i, 1], pub[i, 2], pub[i, 3]
+        zm = pub[i, 5]
+        ha, hb = zm - pub[i, 4], pub[i, 6] - zm
+        for j in range(m):
+            zz = z[i, j]
+            d = zz - zm
+            # d / 0 as numpy: ±inf or NaN, never ZeroDivisionError
+            xa = d / ha if ha != 0.0 else d * np.inf
+            xb = d / hb if hb != 0.0 else d * np.inf
+            ua = min(max(xa, -1.0), 0.0) if xa == xa else xa
+            ub = min(max(xb, 0.0), 1.0) if xb == xb else xb
+            a = ha * ((ua - ua * ua * ua / 3.0) + 2.0 / 3.0)
+            b = hb * (ub - ub * ub * ub / 3.0)
+            out[i, j] = t0 - ga * min(zz, zm) - gb * max(d, 0.0) - (gm - ga) * a - (gm - gb) * b
+    return out
+
+
 def _tanh_normal_equations(z, t, w, rows, theta, cost, a, g):
     """Cost, JᵀWJ and JᵀWr of the ``tanh`` model, one pass per cast (no Jacobian stored).
 
@@ -505,6 +531,9 @@ def _tanh_normal_equations(z, t, w, rows, theta, cost, a, g):
 
 _six_normal_equations_numba = njit(_six_normal_equations)
 _tanh_normal_equations_numba = njit(_tanh_normal_equations)
+#: Compiled :meth:`SixParameterModel.temperature` by cast (``z`` (n, m), ``pub`` (n, 7),
+#: ``out`` (n, m)); None without numba.
+SIX_TEMPERATURE = njit(_six_temperature_rows)
 #: Fused cost/normal-equation kernels by model (linear loss; numpy path otherwise).
 FUSED = {
     k: f
