@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ctdkit.thermocline import models, rows
+from ctdkit.thermocline import guess, models, rows
 
 needs_numba = pytest.mark.skipif(rows.INTERP_LOOP is None, reason="numba not installed")
 
@@ -92,3 +92,30 @@ def test_six_temperature_compiled_equals_numpy():
     out = models.SIX_TEMPERATURE(z, pub, np.empty(z.shape))
     np.testing.assert_array_equal(np.isnan(out), np.isnan(ref))
     np.testing.assert_allclose(out, ref, rtol=1e-14, atol=1e-13)
+
+
+def _smoothed_both(tq, dz):
+    compiled = guess.smoothed_gradient(tq, dz)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(guess, "SMOOTH_LOOP", None)
+        reference = guess.smoothed_gradient(tq, dz)
+    return compiled, reference
+
+
+@pytest.mark.skipif(guess.SMOOTH_LOOP is None, reason="numba not installed")
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(1, 5),
+    q=st.integers(3, 14),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_smoothed_gradient_compiled_equals_numpy(n, q, seed):
+    # the despiking median and the 1-2-1 gradient: the same bits, NaN and spikes included
+    rng = np.random.default_rng(seed)
+    tq = 20 - 0.1 * np.arange(q) + rng.normal(0, 0.05, (n, q))
+    tq[rng.random(tq.shape) < 0.15] = np.nan
+    tq[rng.random(tq.shape) < 0.1] += 5.0  # spikes
+    dz = rng.choice([0.25, 1.0, 2.0], n)
+    (ta, ga), (tb, gb) = _smoothed_both(tq, dz)
+    np.testing.assert_array_equal(ta, tb)
+    np.testing.assert_array_equal(ga, gb)

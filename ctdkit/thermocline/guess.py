@@ -7,12 +7,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ctdkit._numba import njit
 from ctdkit._typing import ArrayLike, FloatArray
 from ctdkit._validation import as_float_array
 from ctdkit.thermocline.descriptors import thermocline_depth
 from ctdkit.thermocline.rows import interp_rows, noise_level, sort_rows
 
-__all__ = ["EDGE_FRACTION", "STEP_RISE", "Guess", "guess_sorted", "initial_guess"]
+__all__ = [
+    "EDGE_FRACTION",
+    "SMOOTH_LOOP",
+    "STEP_RISE",
+    "Guess",
+    "guess_sorted",
+    "initial_guess",
+    "smoothed_gradient",
+]
 
 
 @dataclass(frozen=True)
@@ -122,6 +131,66 @@ def initial_guess(depth: ArrayLike, temperature: ArrayLike) -> Guess:
     return guess_sorted(zs, ts, valid.sum(axis=-1))
 
 
+def smoothed_gradient(tq: FloatArray, dz: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Despiked temperature and its smoothed gradient on a regular grid (casts along axis 0).
+
+    ``tq`` (n, q) [°C] on grids of spacing ``dz`` (n,) [m]: a 5-level running median
+    (where its five levels are finite; spikes must not make the peak), then the
+    centred difference ``G = −ΔT/(2Δz)`` [°C/m] smoothed 1-2-1 (the raw difference
+    where a neighbour is missing).  Compiled (:data:`SMOOTH_LOOP`) when numba is
+    available: the same operations in the same order, so the same bits.
+    """
+    if SMOOTH_LOOP is not None and tq.shape[-1] >= 3:
+        out_t, out_g = np.empty(tq.shape), np.empty(tq.shape)
+        SMOOTH_LOOP(np.ascontiguousarray(tq), dz, out_t, out_g)
+        return out_t, out_g
+    q = tq.shape[-1]
+    if q >= 5:  # 5-level running median: spikes must not make the peak
+        a, b, c, d, e = (tq[:, k : q - 4 + k] for k in range(5))
+        f = np.maximum(np.minimum(a, b), np.minimum(c, d))
+        g5 = np.minimum(np.maximum(a, b), np.maximum(c, d))
+        core = np.maximum(np.minimum(e, f), np.minimum(np.maximum(e, f), g5))  # median of 5
+        tq = np.concatenate(
+            [tq[:, :2], np.where(np.isfinite(core), core, tq[:, 2:-2]), tq[:, -2:]], 1
+        )
+    g = np.full_like(tq, np.nan)
+    g[:, 1:-1] = -(tq[:, 2:] - tq[:, :-2]) / (2 * dz[:, None])
+    gs = np.full_like(g, np.nan)
+    gs[:, 1:-1] = 0.25 * g[:, :-2] + 0.5 * g[:, 1:-1] + 0.25 * g[:, 2:]
+    return tq, np.where(np.isfinite(gs), gs, g)
+
+
+def _smooth_loop(tq, dz, out_t, out_g):
+    """The loop of :func:`smoothed_gradient` (numba): one pass per cast, no temporaries."""
+    n, q = tq.shape
+    g = np.empty(q)
+    for i in range(n):
+        for k in range(q):
+            out_t[i, k] = tq[i, k]
+        for k in range(2, q - 2):
+            a, b, c, d, e = tq[i, k - 2], tq[i, k - 1], tq[i, k], tq[i, k + 1], tq[i, k + 2]
+            # numpy's minimum/maximum give NaN if a level is NaN: the level is kept
+            if a == a and b == b and c == c and d == d and e == e:
+                f = max(min(a, b), min(c, d))
+                g5 = min(max(a, b), max(c, d))
+                core = max(min(e, f), min(max(e, f), g5))
+                if np.isfinite(core):
+                    out_t[i, k] = core
+        two = 2 * dz[i]
+        g[0], g[q - 1] = np.nan, np.nan
+        for k in range(1, q - 1):
+            diff = -(out_t[i, k + 1] - out_t[i, k - 1])
+            g[k] = diff / two if two != 0.0 else diff * np.inf
+        out_g[i, 0], out_g[i, q - 1] = g[0], g[q - 1]
+        for k in range(1, q - 1):
+            v = 0.25 * g[k - 1] + 0.5 * g[k] + 0.25 * g[k + 1]
+            out_g[i, k] = v if np.isfinite(v) else g[k]
+
+
+#: The compiled loop of :func:`smoothed_gradient` (None without numba: the numpy path).
+SMOOTH_LOOP = njit(_smooth_loop)
+
+
 def guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
     """:func:`initial_guess` of casts sorted by :func:`~ctdkit.thermocline.rows.sort_rows`."""
     n = zs.shape[0]
@@ -152,19 +221,7 @@ def guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
         tq = ts  # already on a regular grid
     else:
         tq = interp_rows(zq, zs, ts, nvalid)
-    if q >= 5:  # 5-level running median: spikes must not make the peak
-        a, b, c, d, e = (tq[:, k : q - 4 + k] for k in range(5))
-        f = np.maximum(np.minimum(a, b), np.minimum(c, d))
-        g5 = np.minimum(np.maximum(a, b), np.maximum(c, d))
-        core = np.maximum(np.minimum(e, f), np.minimum(np.maximum(e, f), g5))  # median of 5
-        tq = np.concatenate(
-            [tq[:, :2], np.where(np.isfinite(core), core, tq[:, 2:-2]), tq[:, -2:]], 1
-        )
-    g = np.full_like(tq, np.nan)
-    g[:, 1:-1] = -(tq[:, 2:] - tq[:, :-2]) / (2 * dz[:, None])
-    gs = np.full_like(g, np.nan)
-    gs[:, 1:-1] = 0.25 * g[:, :-2] + 0.5 * g[:, 1:-1] + 0.25 * g[:, 2:]
-    gs = np.where(np.isfinite(gs), gs, g)
+    tq, gs = smoothed_gradient(tq, dz)
     ok = np.isfinite(gs).any(axis=-1)
     fill = np.where(np.isfinite(gs), gs, -np.inf)
     # which step of a staircase: the one holding the maximum of the 1 m-binned
