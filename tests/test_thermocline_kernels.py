@@ -119,3 +119,23 @@ def test_smoothed_gradient_compiled_equals_numpy(n, q, seed):
     (ta, ga), (tb, gb) = _smoothed_both(tq, dz)
     np.testing.assert_array_equal(ta, tb)
     np.testing.assert_array_equal(ga, gb)
+
+
+@pytest.mark.skipif(rows.NOISE_LOOP is None, reason="numba not installed")
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(1, 5),
+    m=st.integers(3, 14),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_noise_level_compiled_equals_numpy(n, m, seed):
+    # the median |Δ²T| of the valid triples: the same bits (no valid triple: NaN)
+    rng = np.random.default_rng(seed)
+    t = 20 - 0.1 * np.arange(m) + rng.normal(0, 0.05, (n, m))
+    w = np.where(rng.random((n, m)) < 0.2, 0.0, 1.0)
+    t[rng.random(t.shape) < 0.05] = np.nan  # a NaN with weight > 0 sorts as numpy's
+    a = rows.noise_level(t, w)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(rows, "NOISE_LOOP", None)
+        b = rows.noise_level(t, w)
+    np.testing.assert_array_equal(a, b)

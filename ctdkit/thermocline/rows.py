@@ -7,7 +7,7 @@ import numpy as np
 from ctdkit._numba import njit
 from ctdkit._typing import FloatArray
 
-__all__ = ["INTERP_LOOP", "interp_rows", "noise_level", "sort_rows"]
+__all__ = ["INTERP_LOOP", "NOISE_LOOP", "interp_rows", "noise_level", "sort_rows"]
 
 
 def sort_rows(z: FloatArray, t: FloatArray) -> tuple[FloatArray, FloatArray, np.ndarray]:
@@ -109,6 +109,8 @@ INTERP_LOOP = njit(_interp_rows_loop)
 
 def noise_level(t: FloatArray, w: FloatArray) -> FloatArray:
     """Robust noise level of each windowed cast: 1.4826·median|Δ²T|/√6 [°C] (NaN if < 3 levels)."""
+    if NOISE_LOOP is not None and t.shape[-1] > 2:
+        return NOISE_LOOP(np.ascontiguousarray(t), np.ascontiguousarray(w), np.empty(t.shape[0]))
     d2 = np.abs(t[:, 2:] - 2.0 * t[:, 1:-1] + t[:, :-2])
     ok = (w[:, 2:] > 0) & (w[:, 1:-1] > 0) & (w[:, :-2] > 0)
     # median of the valid values of each row: sort with the invalid ones last (as inf)
@@ -119,3 +121,27 @@ def noise_level(t: FloatArray, w: FloatArray) -> FloatArray:
     lo = np.take_along_axis(a, np.maximum((c - 1) // 2, 0), axis=-1)[:, 0]
     hi = np.take_along_axis(a, np.maximum(c // 2, 0), axis=-1)[:, 0]
     return np.where(c[:, 0] > 0, 1.4826 / np.sqrt(6.0) * 0.5 * (lo + hi), np.nan)
+
+
+def _noise_loop(t, w, out):
+    """The loop of :func:`noise_level` (numba): the same |Δ²T| and middle values (same bits)."""
+    n, m = t.shape
+    d2 = np.empty(m - 2)
+    for i in range(n):
+        c = 0
+        for k in range(m - 2):
+            if w[i, k + 2] > 0 and w[i, k + 1] > 0 and w[i, k] > 0:
+                d2[k] = abs(t[i, k + 2] - 2.0 * t[i, k + 1] + t[i, k])
+                c += 1
+            else:
+                d2[k] = np.inf  # as the numpy path: invalid last (before NaN)
+        if c == 0:
+            out[i] = np.nan
+            continue
+        a = np.sort(d2)
+        out[i] = 1.4826 / np.sqrt(6.0) * 0.5 * (a[(c - 1) // 2] + a[c // 2])
+    return out
+
+
+#: The compiled loop of :func:`noise_level` (None without numba: the numpy path).
+NOISE_LOOP = njit(_noise_loop)
