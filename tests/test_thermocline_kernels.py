@@ -13,17 +13,26 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ctdkit.thermocline import guess, models, rows
+from ctdkit.thermocline import batch, guess, models, rows
 
 needs_numba = pytest.mark.skipif(rows.INTERP_LOOP is None, reason="numba not installed")
+#: Hypothesis examples: casts, levels (1-14) and a seed for the values.
+small = given(n=st.integers(1, 6), m=st.integers(1, 14), seed=st.integers(0, 2**32 - 1))
 
 
-def _both(monkeypatch, zq, z, t, nvalid):
-    compiled = rows.interp_rows(zq, z, t, nvalid)
-    monkeypatch.setattr(rows, "INTERP_LOOP", None)
-    reference = rows.interp_rows(zq, z, t, nvalid)
-    monkeypatch.undo()
+def _both(module, loop, func, *args):
+    """``func(*args)`` with the compiled loop ``module.loop`` and with the numpy path."""
+    compiled = func(*args)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(module, loop, None)
+        reference = func(*args)
     return compiled, reference
+
+
+def _equal(a, b):
+    for x, y in zip(a, b, strict=True):
+        assert np.asarray(x).dtype == np.asarray(y).dtype
+        np.testing.assert_array_equal(x, y)
 
 
 def _casts(rng, n, m):
@@ -37,32 +46,26 @@ def _casts(rng, n, m):
 
 
 @needs_numba
-def test_interp_rows_compiled_equals_numpy(monkeypatch):
+def test_interp_rows_compiled_equals_numpy():
     rng = np.random.default_rng(5)
     z, t, nvalid = _casts(rng, 300, 40)
     zq = rng.uniform(-5, 55, (300, 25))
     zq[rng.random(zq.shape) < 0.05] = np.nan
     zq[:, 0] = z[:, 0]  # on a level, and on a duplicated one
-    a, b = _both(monkeypatch, zq, z, t, nvalid)
+    a, b = _both(rows, "INTERP_LOOP", rows.interp_rows, zq, z, t, nvalid)
     assert np.isfinite(b).sum() > 2000  # the test interpolates, not only NaN
     np.testing.assert_array_equal(a, b)
 
 
 @needs_numba
 @settings(max_examples=60, deadline=None)
-@given(
-    n=st.integers(1, 6),
-    m=st.integers(2, 12),
-    q=st.integers(1, 8),
-    seed=st.integers(0, 2**32 - 1),
-)
-def test_interp_rows_compiled_equals_numpy_hypothesis(n, m, q, seed):
+@small
+def test_interp_rows_compiled_equals_numpy_hypothesis(n, m, seed):
     rng = np.random.default_rng(seed)
-    z, t, nvalid = _casts(rng, n, m)
+    z, t, nvalid = _casts(rng, n, m + 1)
+    q = int(rng.integers(1, 9))
     zq = np.where(rng.random((n, q)) < 0.2, np.nan, rng.uniform(-5, 55, (n, q)).round(1))
-    with pytest.MonkeyPatch.context() as mp:
-        a, b = _both(mp, zq, z, t, nvalid)
-    np.testing.assert_array_equal(a, b)
+    _equal(*_both(rows, "INTERP_LOOP", rows.interp_rows, zq, z, t, nvalid))
 
 
 @pytest.mark.skipif(models.SIX_TEMPERATURE is None, reason="numba not installed")
@@ -94,48 +97,43 @@ def test_six_temperature_compiled_equals_numpy():
     np.testing.assert_allclose(out, ref, rtol=1e-14, atol=1e-13)
 
 
-def _smoothed_both(tq, dz):
-    compiled = guess.smoothed_gradient(tq, dz)
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(guess, "SMOOTH_LOOP", None)
-        reference = guess.smoothed_gradient(tq, dz)
-    return compiled, reference
-
-
 @pytest.mark.skipif(guess.SMOOTH_LOOP is None, reason="numba not installed")
 @settings(max_examples=60, deadline=None)
-@given(
-    n=st.integers(1, 5),
-    q=st.integers(3, 14),
-    seed=st.integers(0, 2**32 - 1),
-)
-def test_smoothed_gradient_compiled_equals_numpy(n, q, seed):
+@small
+def test_smoothed_gradient_compiled_equals_numpy(n, m, seed):
     # the despiking median and the 1-2-1 gradient: the same bits, NaN and spikes included
     rng = np.random.default_rng(seed)
+    q = m + 2
     tq = 20 - 0.1 * np.arange(q) + rng.normal(0, 0.05, (n, q))
     tq[rng.random(tq.shape) < 0.15] = np.nan
     tq[rng.random(tq.shape) < 0.1] += 5.0  # spikes
     dz = rng.choice([0.25, 1.0, 2.0], n)
-    (ta, ga), (tb, gb) = _smoothed_both(tq, dz)
-    np.testing.assert_array_equal(ta, tb)
-    np.testing.assert_array_equal(ga, gb)
+    _equal(*_both(guess, "SMOOTH_LOOP", guess.smoothed_gradient, tq, dz))
 
 
 @pytest.mark.skipif(rows.NOISE_LOOP is None, reason="numba not installed")
 @settings(max_examples=60, deadline=None)
-@given(
-    n=st.integers(1, 5),
-    m=st.integers(3, 14),
-    seed=st.integers(0, 2**32 - 1),
-)
+@small
 def test_noise_level_compiled_equals_numpy(n, m, seed):
     # the median |Δ²T| of the valid triples: the same bits (no valid triple: NaN)
     rng = np.random.default_rng(seed)
+    m = m + 2
     t = 20 - 0.1 * np.arange(m) + rng.normal(0, 0.05, (n, m))
     w = np.where(rng.random((n, m)) < 0.2, 0.0, 1.0)
     t[rng.random(t.shape) < 0.05] = np.nan  # a NaN with weight > 0 sorts as numpy's
-    a = rows.noise_level(t, w)
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(rows, "NOISE_LOOP", None)
-        b = rows.noise_level(t, w)
+    a, b = _both(rows, "NOISE_LOOP", rows.noise_level, t, w)
     np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.skipif(batch.GATHER_LOOP is None, reason="numba not installed")
+@settings(max_examples=60, deadline=None)
+@small
+def test_gather_window_compiled_equals_numpy(n, m, seed):
+    # each cast's window packed into the first columns: the same arrays (empty windows too)
+    rng = np.random.default_rng(seed)
+    zs = np.sort(rng.uniform(0, 50, (n, m)), axis=-1)
+    ts = rng.normal(10, 2, (n, m))
+    ts[rng.random(ts.shape) < 0.1] = np.nan
+    ws = rng.choice([0.0, 1.0, 2.5], (n, m))
+    inwin = rng.random((n, m)) < rng.uniform(0, 1)
+    _equal(*_both(batch, "GATHER_LOOP", batch.gather_window, zs, ts, ws, inwin))

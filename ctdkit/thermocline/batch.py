@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ctdkit._numba import njit
 from ctdkit._typing import ArrayLike, FloatArray
 from ctdkit._validation import as_float_array, check_choice, check_positive
 from ctdkit.thermocline.cubic import cubic_fit, cubic_max_gradient, vertex_stderr
@@ -43,7 +44,9 @@ __all__ = [
     "STATUS_MESSAGES",
     "SUCCESS_CODES",
     "BatchFit",
+    "GATHER_LOOP",
     "fit_arrays",
+    "gather_window",
     "min_levels",
     "n_params",
     "refine_peak",
@@ -533,7 +536,7 @@ def _fit_block(
         zlo, zhi = np.where(sparse, full_lo, zlo), np.where(sparse, full_hi, zhi)
         inwin = valid & (zs >= zlo[:, None]) & (zs <= zhi[:, None]) & (ws > 0)
     zs_all, ts_all, ws_all = zs, ts, np.where(valid, ws, 0.0)
-    zfit, tfit, wfit, inwin = _gather(zs, ts, ws, inwin)
+    zfit, tfit, wfit, inwin = gather_window(zs, ts, ws, inwin)
     nn = inwin.sum(-1)
     status = np.zeros(n, dtype=np.int64)
     with np.errstate(invalid="ignore"):
@@ -771,11 +774,14 @@ LAYER_PARAMS = (
 _ABOVE = ("surface_temperature", "gradient_above", "gradient_mixed")
 
 
-def _gather(zs, ts, ws, inwin):
+def gather_window(zs, ts, ws, inwin):
     """Each cast's levels in ``inwin`` packed into the first columns (weights 0 elsewhere).
 
     The batch is then only as wide as the widest window, not as the longest cast.
+    Compiled (:data:`GATHER_LOOP`) when numba is available: the same copies.
     """
+    if GATHER_LOOP is not None and inwin.shape[-1]:
+        return GATHER_LOOP(zs, ts, ws, inwin)
     m = inwin.shape[-1]
     has = inwin.any(-1)
     first = np.where(has, np.argmax(inwin, axis=-1), 0)
@@ -786,6 +792,37 @@ def _gather(zs, ts, ws, inwin):
     zs, ts, ws = (np.take_along_axis(a, cols, axis=-1) for a in (zs, ts, ws))
     inwin = np.take_along_axis(inwin, cols, axis=-1) & inside
     return np.where(inwin, zs, 0.0), np.where(inwin, ts, 0.0), np.where(inwin, ws, 0.0), inwin
+
+
+def _gather_loop(zs, ts, ws, inwin):
+    """The loop of :func:`gather_window` (numba): two passes per cast, no index arrays."""
+    n, m = inwin.shape
+    first = np.zeros(n, dtype=np.int64)
+    span = np.zeros(n, dtype=np.int64)
+    width = 1
+    for i in range(n):
+        lo, hi = -1, -1
+        for j in range(m):
+            if inwin[i, j]:
+                if lo < 0:
+                    lo = j
+                hi = j
+        if lo >= 0:
+            first[i], span[i] = lo, hi - lo
+            width = max(width, hi - lo + 1)
+    zo, to, wo = np.zeros((n, width)), np.zeros((n, width)), np.zeros((n, width))
+    io = np.zeros((n, width), dtype=np.bool_)
+    for i in range(n):
+        for c in range(span[i] + 1):
+            j = min(first[i] + c, m - 1)
+            if inwin[i, j]:
+                io[i, c] = True
+                zo[i, c], to[i, c], wo[i, c] = zs[i, j], ts[i, j], ws[i, j]
+    return zo, to, wo, io
+
+
+#: The compiled loop of :func:`gather_window` (None without numba: the numpy path).
+GATHER_LOOP = njit(_gather_loop)
 
 
 def _fitted_range(z, w):
@@ -843,7 +880,7 @@ def _column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held):
     """
     with np.errstate(invalid="ignore"):
         inwin = (ws > 0) & (zs >= zlo[:, None]) & (zs <= hi[:, None])
-    zc, tc, wc, _ = _gather(zs, ts, ws, inwin)
+    zc, tc, wc, _ = gather_window(zs, ts, ws, inwin)
     best = None
     for k, g in enumerate(guesses):
         sub = starts[:COLUMN_STARTS] if k == 0 else starts[:1]
