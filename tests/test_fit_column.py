@@ -388,7 +388,7 @@ def test_cli_progress_bar_only_on_a_terminal(monkeypatch):
     z = np.arange(0.0, 40.0, 1.0)
     t = np.stack([20 - 4 * np.tanh((z - c) / 3) for c in np.linspace(10, 25, 12)])
     ds = ctdkit.stack_casts([ctdkit.make_profile(depth=z, temperature=x) for x in t])
-    args = type("A", (), {"model": "tanh", "variable": "temperature"})()
+    args = type("A", (), {"model": "tanh", "variable": "temperature", "prepare": True})()
     monkeypatch.setattr(cli_fit, "PROGRESS_CASTS", 5)
     monkeypatch.setattr(cli_fit, "PROGRESS_CHUNK", 5)
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
