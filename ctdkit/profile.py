@@ -31,7 +31,7 @@ from ctdkit.exceptions import (
     ProfileSchemaError,
 )
 from ctdkit.legs import find_legs
-from ctdkit.variables import CAST_DIM, DEPTH_DIM, SAMPLE_DIM, VARIABLES, cf_attrs
+from ctdkit.variables import CAST_DIM, DEPTH_DIM, SAMPLE_DIM, TIME_DIM, VARIABLES, cf_attrs
 
 __all__ = [
     "ASSUMED_LATITUDE",
@@ -173,7 +173,7 @@ def vertical_dim(ds: xr.Dataset) -> str:
             + (
                 " (a time series at one depth, as a moored logger records: it has no profile "
                 "to take a gradient or a thermocline from)"
-                if dims == ("time",)
+                if dims == (TIME_DIM,)
                 else ""
             )
         )

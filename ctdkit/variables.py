@@ -9,7 +9,15 @@ from __future__ import annotations
 
 from types import MappingProxyType
 
-__all__ = ["SAMPLE_DIM", "CAST_DIM", "DEPTH_DIM", "VARIABLES", "ARGO_GOOD_FLAGS", "cf_attrs"]
+__all__ = [
+    "SAMPLE_DIM",
+    "CAST_DIM",
+    "DEPTH_DIM",
+    "TIME_DIM",
+    "VARIABLES",
+    "ARGO_GOOD_FLAGS",
+    "cf_attrs",
+]
 
 #: Dimension of raw samples in one cast (the vertical axis of unbinned data).
 SAMPLE_DIM = "sample"
@@ -17,6 +25,8 @@ SAMPLE_DIM = "sample"
 DEPTH_DIM = "depth"
 #: Dimension along which several casts are stacked.
 CAST_DIM = "cast"
+#: Dimension of a moored time series (one instrument at one nominal depth).
+TIME_DIM = "time"
 #: Argo QC flags whose values are used (0 no QC, 1 good, 2 probably good, 5 changed, 8 estimated).
 #: Here, beside the other data conventions, so that the QC layer and the readers share it
 #: without importing each other; :mod:`ctdkit.io.netcdf` re-exports it.

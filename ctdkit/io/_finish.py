@@ -12,7 +12,7 @@ import xarray as xr
 from ctdkit.exceptions import FileFormatError, ProfileSchemaError
 from ctdkit.io._common import PathLike
 from ctdkit.profile import add_history, make_profile, validate_profile
-from ctdkit.variables import SAMPLE_DIM, cf_attrs
+from ctdkit.variables import SAMPLE_DIM, TIME_DIM, cf_attrs
 
 __all__ = [
     "DEPTH_QC_ATTRS",
@@ -24,9 +24,6 @@ __all__ = [
     "nominal_depth",
     "set_nominal_depth",
 ]
-
-#: Dimension of a moored time series (one instrument at one nominal depth).
-TIME_DIM = "time"
 
 #: Attributes of the ``depth_qc`` flag variable (Argo flag scale).
 DEPTH_QC_ATTRS = {
