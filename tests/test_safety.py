@@ -255,7 +255,10 @@ def test_missing_folder_is_named_as_such_not_permission(capsys, cast, tmp_path, 
         ctdkit.write_netcdf(_profile(), tmp_path / "out.nc")
 
 
-def test_concurrent_writers_leave_one_complete_file(tmp_path):
+@pytest.mark.parametrize("round_", range(10))
+def test_concurrent_writers_leave_one_complete_file(tmp_path, round_):
+    # ten rounds: without write_netcdf's WRITE_LOCK, netCDF-C crashed the process
+    # (segfault) within a few dozen rounds of four threads
     out = tmp_path / "shared.nc"
     gate = threading.Barrier(4)
     errors: list[BaseException] = []

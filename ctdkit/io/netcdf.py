@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import threading
 import warnings
 from collections.abc import Iterable, Mapping
 from datetime import datetime
@@ -49,6 +50,9 @@ __all__ = [
 #: Marker written by :func:`write_netcdf` in the global attributes.
 FORMAT_MARKER = "ctdkit-cf-1"
 _ENCODED = "ctdkit_encoded_attrs"
+#: Held while :func:`write_netcdf` writes: the netCDF-C/HDF5 libraries under netCDF4 are not
+#: thread-safe, and two threads writing at once crash the process (a segfault, not an error).
+WRITE_LOCK = threading.Lock()
 
 ArgoAdjusted = Literal["prefer", "adjusted", "raw"]
 ArgoQC = Literal["keep", "mask"]
@@ -341,10 +345,16 @@ def write_netcdf(
     sources = [ds.attrs.get("source_file")] if isinstance(ds.attrs.get("source_file"), str) else []
     write_atomic(
         path,
-        lambda tmp: out.to_netcdf(tmp, engine="netcdf4"),
+        lambda tmp: _to_netcdf(out, tmp),
         inputs=[*inputs, *sources],
         overwrite=overwrite,
     )
+
+
+def _to_netcdf(ds: xr.Dataset, path: Path) -> None:
+    """``ds.to_netcdf(path)`` with the netCDF4 engine, one thread at a time (:data:`WRITE_LOCK`)."""
+    with WRITE_LOCK:
+        ds.to_netcdf(path, engine="netcdf4")
 
 
 #: Sea-Bird / instrument unit text -> UDUNITS (the original is kept for the round trip).
