@@ -150,6 +150,27 @@ def test_a_layer_beyond_the_levels_is_not_reported():
     assert whole.params["gradient_below"] == pytest.approx(0.02, abs=0.01)
 
 
+def test_levels_that_coarsen_with_depth_guess_on_the_fine_levels():
+    # an Argo-like profile: 1 m levels to 10 m, 10 m to 200 m, 25 m below (median spacing
+    # 25 m, as D2902269_009.nc), a 4 °C tanh thermocline at 30 m over a second, broad one
+    # at 150 m.  On a 25 m guess grid the two thermoclines merged (measured: "poor fit",
+    # RMSE 0.56 °C); on the finer quarter's 10 m grid the peak is at 30.4 m, RMSE 0.004 °C
+    z = np.arange(4.0, 10.0), np.arange(10.0, 200.0, 10.0), np.arange(200.0, 2e3, 25.0)
+    z = np.concatenate(z)
+    rng = np.random.default_rng(5)
+    t = 29 - 2 * (1 + np.tanh((z - 30) / 5)) - 3 * (1 + np.tanh((z - 150) / 40))
+    t = t - 6 * (1 - np.exp(-np.maximum(z - 200, 0) / 600)) + rng.normal(0, 0.005, z.size)
+    assert float(initial_guess(z, t).spacing[0]) == pytest.approx(10.0)
+    fit = fit_thermocline(z, t)
+    assert fit.success and fit.column, fit.message
+    assert fit.params["z_max_gradient"] == pytest.approx(30.0, abs=1.0)
+    assert fit.rmse_peak < 0.01 and fit.rmse_column < 0.05
+    assert fit.params["surface_temperature"] == pytest.approx(29.0, abs=0.05)
+    # a regular grid keeps its spacing
+    zr = np.arange(0.0, 200.0, 2.0)
+    assert float(initial_guess(zr, np.interp(zr, z, t)).spacing[0]) == pytest.approx(2.0)
+
+
 # the casts of the tuning set (docs/user/bench_real_casts.txt) that meet all four targets
 COLUMN_CASTS = [
     ("ctd/CTD-spiked-unfiltered.cnv.bz2", "temperature"),

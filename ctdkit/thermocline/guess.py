@@ -14,7 +14,9 @@ from ctdkit.thermocline.descriptors import thermocline_depth
 from ctdkit.thermocline.rows import interp_rows, noise_level, sort_rows
 
 __all__ = [
+    "COARSENING",
     "EDGE_FRACTION",
+    "FINE_QUANTILE",
     "SMOOTH_LOOP",
     "STEP_RISE",
     "Guess",
@@ -43,7 +45,8 @@ class Guess:
     delta_t : numpy.ndarray
         Temperature drop between ``z_top`` and ``z_bottom`` [°C].
     spacing : numpy.ndarray
-        Median level spacing [m].
+        Median level spacing [m] (the :data:`FINE_QUANTILE` percentile where the
+        levels coarsen with depth, :data:`COARSENING`): the step of the guess grid.
     noise : numpy.ndarray
         Noise of the cast's temperatures, 1.4826·median|Δ²T|/√6 over all its
         levels [°C] (robust to the thermocline and to the steps of a staircase).
@@ -94,10 +97,20 @@ STEP_RISE = 0.2
 EDGE_FRACTION = 0.1
 
 
+#: Percentile of a cast's level spacings that sets the guess grid of a cast whose
+#: levels coarsen with depth (its median above :data:`COARSENING` times this one).
+FINE_QUANTILE = 25.0
+#: A cast's levels "coarsen with depth" when their median spacing exceeds this many
+#: times the :data:`FINE_QUANTILE` percentile (``D2902269_009.nc``: 24.7 m against
+#: 10.9 m; a binned cast or a 2 dbar Argo profile: a ratio of 1.0-1.02).
+COARSENING = 2.0
+
+
 def initial_guess(depth: ArrayLike, temperature: ArrayLike) -> Guess:
     """Robust starting values for the thermocline fit, vectorised across casts.
 
-    The casts are resampled on a regular grid of their median level spacing;
+    The casts are resampled on a regular grid of their median level spacing (of
+    the finer quarter of their spacings when the levels coarsen with depth);
     the gradient G = −dT/dz is a centred difference over two grid steps smoothed
     by a 1-2-1 filter (the binned gradient of thesis §4.2.1, fig. 4.7).  Its
     peak gives ``z_max``/``g_max``; walking up and down from the peak to where
@@ -207,7 +220,13 @@ def guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
     else:
         with np.errstate(invalid="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # casts with < 2 levels: NaN
-            dz = np.nanmedian(np.where(dz_all > 0, dz_all, np.nan), axis=-1) if n else np.zeros(0)
+            steps = np.where(dz_all > 0, dz_all, np.nan)
+            dz = np.nanmedian(steps, axis=-1) if n else np.zeros(0)
+            # levels that coarsen with depth (an Argo profile: 1-10 m near the surface,
+            # 25-50 m below): the median is the deep levels' spacing, too coarse for a
+            # thermocline among the fine ones; the grid takes the finer quarter's
+            fine = np.nanpercentile(steps, FINE_QUANTILE, axis=-1) if n else np.zeros(0)
+            dz = np.where(dz > COARSENING * fine, fine, dz)
     dz = np.where(np.isfinite(dz), dz, 1.0)
     zlo = zs[:, 0]
     zhi = np.take_along_axis(zs, np.maximum(nvalid - 1, 0)[:, None], axis=-1)[:, 0]
