@@ -171,6 +171,37 @@ def test_levels_that_coarsen_with_depth_guess_on_the_fine_levels():
     assert float(initial_guess(zr, np.interp(zr, z, t)).spacing[0]) == pytest.approx(2.0)
 
 
+def test_a_cold_surface_layer_is_left_out_of_the_column():
+    # a down cast whose first 0.75 m are 1.4 °C colder than the mixed layer (a soak, a
+    # sensor still equilibrating: SBE19plus.cnv) over a 3.8 °C tanh thermocline at 8 m.
+    # Fitted from the surface the mixed layer bent up to the cold levels (measured:
+    # surface_temperature 26.24 °C, gradient_above -0.12 °C/m for a 26.7 °C layer); from
+    # the first level at the mixed layer's temperature: 26.77 °C, 0.04 °C/m
+    z = np.arange(0.0, 40.0, 0.25)
+    rng = np.random.default_rng(6)
+    t = 26.7 - 1.9 * (1 + np.tanh((z - 8.0) / 1.5)) - 0.01 * z
+    t = t - 1.4 * np.clip(1 - z / 0.75, 0, 1) + rng.normal(0, 0.01, z.size)
+    fit = fit_thermocline(z, t)
+    p = fit.params
+    assert fit.success and fit.column, fit.message
+    assert fit.depth_range[0] == 0.75
+    assert "levels above 0.75 m are left out of the column (a cold surface layer, 1.39" in (
+        fit.message
+    )
+    assert p["surface_temperature"] == pytest.approx(26.7, abs=0.1)
+    assert abs(p["gradient_above"]) < 0.05 and p["z_max_gradient"] == pytest.approx(8.0, abs=0.1)
+    # a layer warming with depth all the way to the thermocline (an Arctic cast) has no
+    # mixed layer to start at: fitted from the surface, no note
+    t2 = 0.1 * z - 3 * (1 + np.tanh((z - 20) / 2)) + rng.normal(0, 0.01, z.size)
+    fit = fit_thermocline(z, t2)
+    assert fit.success and fit.column and fit.depth_range[0] == 0.0
+    assert fit.message == "converged"
+    # noise is not a cold layer: the shallowest level 0.1 °C below a layer of σ = 0.03 °C
+    t3 = 20 - 3 * (1 + np.tanh((z - 15) / 2)) + rng.normal(0, 0.03, z.size)
+    t3[0] -= 0.1
+    assert fit_thermocline(z, t3).depth_range[0] == 0.0
+
+
 # the casts of the tuning set (docs/user/bench_real_casts.txt) that meet all four targets
 COLUMN_CASTS = [
     ("ctd/CTD-spiked-unfiltered.cnv.bz2", "temperature"),
@@ -178,6 +209,7 @@ COLUMN_CASTS = [
     ("glider/p5420304.nc", "temperature"),
     ("ctd/ctd.cnv.gz", "temperature"),
     ("ctd/BED0302.CNV", "temperature"),
+    ("ctd/SBE19plus.cnv", "temperature"),  # below its cold surface layer (0-1.1 m)
 ]
 
 

@@ -34,6 +34,7 @@ from ctdkit.thermocline.solver import (
 )
 
 __all__ = [
+    "COLD_SURFACE",
     "COLUMN_NOTES",
     "COLUMN_SHAPE",
     "LAYER_PARAMS",
@@ -47,6 +48,7 @@ __all__ = [
     "GATHER_LOOP",
     "fit_arrays",
     "gather_window",
+    "cold_surface",
     "min_levels",
     "n_params",
     "refine_peak",
@@ -123,6 +125,12 @@ def status_messages(fit: BatchFit) -> np.ndarray:
                     f"; the levels end inside the thermocline: {', '.join(gone)} not "
                     "reported (no level in that layer: extrapolated, not measured)"
                 )
+        if cs == _OK and np.isfinite(fit.cold_surface[i]):
+            msg += (
+                f"; the levels above {fit.depth_min[i]:.2f} m are left out of the column (a "
+                f"cold surface layer, {fit.cold_surface[i]:.2f} °C colder than the mixed layer: "
+                "a soak or a skin)"
+            )
         if cs > 0:
             note = COLUMN_NOTES[cs].format(max_rmse=o.get("max_rmse"))
             msg += (
@@ -184,6 +192,10 @@ class BatchFit:
         shallowest level to ``z_bottom + (z_bottom - z_top)`` [°C].
     depth_min, depth_max : numpy.ndarray
         Depth range of the levels the column fit used [m] (NaN without one).
+    cold_surface : numpy.ndarray
+        How much colder [°C] the shallowest level is than the mixed layer where the
+        column fit starts below a cold surface layer (:func:`cold_surface`; from
+        ``depth_min``), NaN elsewhere.
     """
 
     model: str
@@ -202,6 +214,7 @@ class BatchFit:
     rmse_column: FloatArray
     depth_min: FloatArray
     depth_max: FloatArray
+    cold_surface: FloatArray
     options: dict = field(default_factory=dict)
 
     @property
@@ -643,6 +656,7 @@ def _fit_block(
         "rmse_column": np.full(n, np.nan),
         "depth_min": np.full(n, np.nan),
         "depth_max": np.full(n, np.nan),
+        "cold_surface": np.full(n, np.nan),
     }
     if go.size:
         dmin, dmax = _fitted_range(zfit, wfit)
@@ -870,6 +884,60 @@ def _edge_guess(g: Guess, centre: FloatArray) -> Guess:
     return Guess(**{**g.__dict__, "z_max": centre, "z_top": top, "z_bottom": bottom})
 
 
+#: A cold surface layer: the shallowest level is more than this [°C] colder than the
+#: warmest level above the thermocline (the ΔT of :func:`ctdkit.mixed_layer_depth`, de
+#: Boyer Montégut et al. 2004: a layer that differs by more is not the mixed layer).
+COLD_SURFACE = 0.2
+
+
+def cold_surface(zs, ts, ws, zlo, ztop, noise):
+    """Where the column starts below a cold surface layer, and how much colder that layer is.
+
+    A down cast whose first levels are colder than the mixed layer below them (a soak
+    at the surface, a sensor still equilibrating, a cold skin) is not described by a
+    straight mixed layer: the column fit bends its mixed layer up to them and
+    ``surface_temperature`` is theirs.  Where the shallowest level (of ``zs``/``ts``
+    with weight ``ws`` > 0, from ``zlo`` [m]) is more than :data:`COLD_SURFACE` colder
+    than the warmest level above ``ztop`` [m] (the peak fit's thermocline top; and by
+    more than twice the tolerance below), the column starts at the first level within
+    ``max(COLD_SURFACE / 4, 3 noise)`` of that warmest one — when that level is not
+    the shallowest and lies in the upper half of the layer above
+    ``ztop`` (a layer warming with depth all the way to the thermocline, an Arctic
+    cast, has no mixed layer to start at, and is left as it is).
+
+    Returns
+    -------
+    start : numpy.ndarray
+        Depth [m] where the column starts (``zlo`` where there is no cold layer).
+    deficit : numpy.ndarray
+        Warmest minus shallowest temperature [°C] where there is one, else NaN.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> z = np.arange(0.0, 30.0, 0.25)[None, :]
+    >>> t = np.where(z < 0.75, 25.3 + 1.8 * z, 26.7) - 3 * (z > 10)
+    >>> ztop, noise = np.full(1, 9.0), np.zeros(1)
+    >>> start, deficit = cold_surface(z, t, np.ones_like(z), np.zeros(1), ztop, noise)
+    >>> float(start[0]), round(float(deficit[0]), 2)
+    (0.75, 1.4)
+    """
+    n, m = zs.shape
+    rows = np.arange(n)
+    with np.errstate(invalid="ignore"):
+        above = (ws > 0) & (zs >= zlo[:, None]) & (zs < ztop[:, None])
+        tm = np.where(above, ts, -np.inf)
+        tmax = tm.max(axis=-1, initial=-np.inf)
+        first = np.argmax(above, axis=-1)
+        deficit = tmax - np.where(above.any(-1), ts[rows, first], np.inf)
+        tol = np.maximum(0.25 * COLD_SURFACE, 3 * np.nan_to_num(noise))
+        warm = above & (tm >= (tmax - tol)[:, None])
+        start = zs[rows, np.argmax(warm, axis=-1)]
+        upper = (start > zlo) & (start - zlo < 0.5 * (ztop - zlo))
+        cold = (deficit > np.maximum(COLD_SURFACE, 2 * tol)) & upper
+    return np.where(cold, start, zlo), np.where(cold, deficit, np.nan)
+
+
 def _column_fit(mdl, zs, ts, ws, guesses, zlo, hi, lm, starts, restart, held):
     """The lowest-cost fit over ``[zlo, hi]`` of the starts of each guess of ``guesses``.
 
@@ -920,7 +988,8 @@ def _column_status(mdl, names, fit, zm, lm, max_rmse):
 def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restart, max_rmse):
     """Fit the model to the whole column of the casts ``rows`` whose peak fit succeeded.
 
-    The column runs from the shallowest level to :data:`COLUMN_SPAN` thermocline
+    The column runs from the shallowest level (below a cold surface layer,
+    :func:`cold_surface`) to :data:`COLUMN_SPAN` thermocline
     thicknesses (at least :data:`COLUMN_PAD` m) below the peak fit's bottom; the peak
     is held inside the peak fit's thermocline (at least :data:`COLUMN_HOLD` around
     the peak fit's peak; for a model whose peak parameter is the maximum-gradient
@@ -944,6 +1013,7 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     i_t, i_b, i_m = (names.index(k) for k in ("z_top", "z_bottom", "z_max_gradient"))
     peak = out["values"][rows]
     zt, zb, zm = peak[:, i_t], peak[:, i_b], peak[:, i_m]
+    zlo, cold = cold_surface(zs, ts, ws, zlo, zt, g.noise)
     thick = np.maximum(zb - zt, np.maximum(2 * g.spacing, 1.0))
     hi = np.minimum(zhi, zb + np.maximum(COLUMN_SPAN * thick, COLUMN_PAD))
     centre = np.where(np.isfinite(zm), zm, g.z_max)
@@ -1006,6 +1076,7 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     out["n"][r] = nlev[good]
     # the range the model describes: the column it was fitted to
     out["depth_min"][r], out["depth_max"][r] = dmin[good], dmax[good]
+    out["cold_surface"][r] = cold[good]
     # a failed column: the layer parameters would be the window's extrapolations
     bad = rows[~good]
     out["values"][np.ix_(bad, layer)] = np.nan
