@@ -6,7 +6,9 @@ the peak (window) stage below 0.1 °C.  The column (issue 13): ``surface_tempera
 within 0.5 °C of the mixed-layer temperature, ``z_top``/``z_bottom`` within 3 m / 6 m
 of the first/last depth of the run of 1 m-binned gradients above 10 % of the peak
 around it, and ``rmse_column`` (model vs the 1 m-binned cast from the surface to
-``z_bottom + (z_bottom - z_top)``) at most 0.4 °C.  The reference is computed here
+``z_bottom + (z_bottom - z_top)``) at most 0.4 °C; "sampling-aware" widens the two
+depth tolerances to the level spacing at the reference's 10 % points (``max(3 m, gap)``,
+``max(6 m, gap)``; the same as the four targets on a dense cast).  The reference is computed here
 with plain numpy, not by ctdkit.  This script fits every single cast with the
 defaults of :func:`ctdkit.fit_thermocline` and prints one row per cast
 (markdown), then the share of the profiles of the multi-profile files (glider
@@ -70,7 +72,9 @@ def reference(z, t, frac=0.1):
     Bins ``[k, k+1)`` m; G = −ΔT/Δz between consecutive non-empty bins at the
     midpoint of their centres; the peak; the run of G above ``frac`` of the peak
     around it (its first and last depth: ``top``, ``bottom``); the mean binned
-    temperature above ``top`` (the mixed layer).  None for fewer than 3 bins.
+    temperature above ``top`` (the mixed layer); the distance between the two bins
+    whose midpoint is ``top`` / ``bottom`` (``top_gap``, ``bottom_gap``: 1 m on a dense
+    cast, the level spacing of a coarse one).  None for fewer than 3 bins.
     """
     z, t = np.ravel(np.asarray(z, float)), np.ravel(np.asarray(t, float))
     ok = np.isfinite(z) & np.isfinite(t) & (z >= 0)
@@ -95,6 +99,8 @@ def reference(z, t, frac=0.1):
         "top": zm[i],
         "bottom": zm[j],
         "t_mixed": float(above.mean()) if above.size else np.nan,
+        "top_gap": zb[i + 1] - zb[i],
+        "bottom_gap": zb[j + 1] - zb[j],
     }
 
 
@@ -113,22 +119,33 @@ def _down(ds):
     return apply_flags(ds)
 
 
+def _column_ok(p, fit, ref, top_tol, bottom_tol):
+    return (
+        bool(fit.success)
+        and bool(fit.column)
+        and abs(p["surface_temperature"] - ref["t_mixed"]) <= 0.5
+        and abs(p["z_top"] - ref["top"]) <= top_tol
+        and abs(p["z_bottom"] - ref["bottom"]) <= bottom_tol
+        and fit.rmse_column <= 0.4
+    )
+
+
 def _scores(fit, ref):
-    """Peak (within 1 m, order, peak RMSE < 0.1 °C) and column targets of a one-cast fit."""
+    """Peak (within 1 m, order, peak RMSE < 0.1 °C) and column targets of a one-cast fit.
+
+    ``col`` is the issue's four column targets; ``col_s`` the same with the depth
+    tolerances widened to the level spacing at the reference's 10 % points
+    (``max(3 m, top_gap)``, ``max(6 m, bottom_gap)``): a 1 m-binned "10 % point" of
+    levels 10 m apart is the midpoint of a 10 m gap, so no fit can be held to 3 m of it.
+    """
     p = {k: float(v) for k, v in fit.params.items()}
     ok = bool(fit.success)
     peak = ok and abs(p["z_max_gradient"] - ref["peak"]) <= 1.0
     order = ok and p["z_top"] < p["z_max_gradient"] < p["z_bottom"]
     good = ok and fit.rmse_peak < 0.1
-    col = (
-        ok
-        and bool(fit.column)
-        and abs(p["surface_temperature"] - ref["t_mixed"]) <= 0.5
-        and abs(p["z_top"] - ref["top"]) <= 3.0
-        and abs(p["z_bottom"] - ref["bottom"]) <= 6.0
-        and fit.rmse_column <= 0.4
-    )
-    return p, ok, peak, order, good, col
+    col = _column_ok(p, fit, ref, 3.0, 6.0)
+    col_s = _column_ok(p, fit, ref, max(3.0, ref["top_gap"]), max(6.0, ref["bottom_gap"]))
+    return p, ok, peak, order, good, col, col_s
 
 
 def _f(v, fmt=".1f"):
@@ -139,9 +156,9 @@ def single(data: Path, casts) -> None:
     print(
         "| cast | variable | 1 m max [m] | z_max [m] | peak RMSE [°C] | peak ok |"
         " T mixed / T0 [°C] | 10 % top / z_top [m] | 10 % bottom / z_bottom [m] |"
-        " column RMSE [°C] | column ok | message |"
+        " column RMSE [°C] | column ok | sampling-aware | message |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for rel, var, _ in casts:
         ds = _read(data / rel)
         if "cast" in ds.dims:
@@ -149,7 +166,7 @@ def single(data: Path, casts) -> None:
         fit = fit_thermocline(ds, variable=var)
         d = _down(ds)
         ref = reference(np.broadcast_to(d["depth"].values, d[var].shape), d[var].values)
-        p, ok, peak, order, good, col = _scores(fit, ref)
+        p, ok, peak, order, good, col, col_s = _scores(fit, ref)
         msg = str(fit.message)
         msg = msg if len(msg) < 60 else msg[:57] + "..."
         print(
@@ -157,7 +174,8 @@ def single(data: Path, casts) -> None:
             f" {_f(fit.rmse_peak, '.3f')} | {'yes' if peak and order and good else 'no'} |"
             f" {ref['t_mixed']:.2f} / {_f(p['surface_temperature'], '.2f')} |"
             f" {ref['top']:.1f} / {_f(p['z_top'])} | {ref['bottom']:.1f} / {_f(p['z_bottom'])} |"
-            f" {_f(fit.rmse_column, '.3f')} | {'yes' if col else 'no'} | {msg} |"
+            f" {_f(fit.rmse_column, '.3f')} | {'yes' if col else 'no'} |"
+            f" {'yes' if col_s else 'no'} | {msg} |"
         )
 
 
@@ -170,6 +188,36 @@ def _legs(ds):
     ]
 
 
+def _resampled(data: Path, casts, spacing: float) -> list:
+    """Each cast of ``casts`` (1 m-binned down cast) as levels ``spacing`` m apart, 4 offsets.
+
+    Linear interpolation of the 1 m bins at ``spacing`` [m] from the first bin plus
+    0, 1/4, 1/2, 3/4 of the spacing: real casts at an Argo core float's 10 dbar.
+    """
+    import xarray as xr
+
+    out = []
+    for rel, var, _ in casts:
+        ds = _read(data / rel)
+        if "cast" in ds.dims:
+            ds = ds.isel(cast=0)
+        d = _down(ds)
+        z = np.ravel(np.broadcast_to(d["depth"].values, d[var].shape))
+        t = np.ravel(d[var].values)
+        ok = np.isfinite(z) & np.isfinite(t) & (z >= 0)
+        k = np.floor(z[ok]).astype(int)
+        ks = np.unique(k)
+        tb = np.array([t[ok][k == j].mean() for j in ks])
+        for off in np.arange(4) * spacing / 4:
+            lv = np.arange(ks[0] + 0.5 + off, ks[-1] + 0.5, spacing)
+            out.append(
+                xr.Dataset(
+                    {"temperature": ("depth", np.interp(lv, ks + 0.5, tb))}, coords={"depth": lv}
+                )
+            )
+    return out
+
+
 def _profiles(ds):
     return [ds.isel(cast=i) for i in range(ds.sizes["cast"])]
 
@@ -178,11 +226,11 @@ def multi(sets) -> None:
     print()
     print(
         "| profiles | n | fitted | z_max within 1 m | top < z_max < bottom | peak RMSE < 0.1 °C |"
-        " peak: all three | column fitted | column: all four |"
+        " peak: all three | column fitted | column: all four | sampling-aware |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for name, casts in sets:
-        counts = np.zeros(7, dtype=int)
+        counts = np.zeros(8, dtype=int)
         for c in casts:
             fit = fit_thermocline(c)
             d = _down(c)
@@ -191,8 +239,17 @@ def multi(sets) -> None:
             )
             if ref is None:
                 continue
-            _, ok, peak, order, good, col = _scores(fit, ref)
-            counts += [ok, peak, order, good, peak and order and good, ok and fit.column, col]
+            _, ok, peak, order, good, col, col_s = _scores(fit, ref)
+            counts += [
+                ok,
+                peak,
+                order,
+                good,
+                peak and order and good,
+                ok and fit.column,
+                col,
+                col_s,
+            ]
         print(f"| {name} | {len(casts)} | " + " | ".join(str(c) for c in counts) + " |")
 
 
@@ -215,6 +272,10 @@ def main() -> None:
         sets.append((f"{rel} (legs)", _legs(_read(data / rel))))
     for rel in ("argo/D4902337_219.nc", "argo/D4903224_012.nc"):
         sets.append((f"{rel} (profiles)", _profiles(_read(data / rel))))
+    dense = SINGLE[:8] + [SINGLE[-1]]  # the CTD, glider and XBT casts
+    sets.append(
+        ("the 9 dense casts above at 10 m levels (4 offsets)", _resampled(data, dense, 10.0))
+    )
     multi(sets)
     if args.tuning:
         return
