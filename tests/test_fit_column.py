@@ -12,11 +12,14 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 import ctdkit
 from ctdkit import fit_thermocline
 from ctdkit.analytic import SigmoidProfile
 from ctdkit.thermocline import MODELS, cubic_max_gradient, fit_arrays, initial_guess
+from ctdkit.thermocline.batch import COLD_SURFACE, cold_surface
 from ctdkit.thermocline.models import SigmoidModel
 
 SIX = MODELS["six-parameter"]
@@ -200,6 +203,31 @@ def test_a_cold_surface_layer_is_left_out_of_the_column():
     t3 = 20 - 3 * (1 + np.tanh((z - 15) / 2)) + rng.normal(0, 0.03, z.size)
     t3[0] -= 0.1
     assert fit_thermocline(z, t3).depth_range[0] == 0.0
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    drops=st.lists(st.floats(0.0, 2.0), min_size=6, max_size=60),
+    cold=st.floats(0.0, 3.0),
+    n_cold=st.integers(1, 4),
+)
+def test_cold_surface_properties(drops, cold, n_cold):
+    # a cast whose temperature never rises with depth has no cold surface layer; the same
+    # cast with its first levels `cold` °C colder starts below them when cold > 0.2 °C
+    # and their replacement is shallower than half the layer (no noise: tolerance 0.05)
+    z = np.arange(len(drops), dtype=float)[None, :]
+    t = 20.0 - np.cumsum(drops)[None, :]
+    w, lo, top, noise = np.ones_like(z), np.zeros(1), np.full(1, z[0, -1] + 1), np.zeros(1)
+    start, deficit = cold_surface(z, t, w, lo, top, noise)
+    assert start[0] == 0.0 and np.isnan(deficit[0])
+    assume(abs(cold - COLD_SURFACE) > 1e-6)
+    t2 = t.copy()
+    t2[0, :n_cold] = t[0, n_cold] - cold  # the first levels colder than the one below
+    start, deficit = cold_surface(z, t2, w, lo, top, noise)
+    if cold > COLD_SURFACE and n_cold < 0.5 * top[0]:
+        assert start[0] == n_cold and deficit[0] == pytest.approx(cold)
+    else:
+        assert start[0] == 0.0 and np.isnan(deficit[0])
 
 
 # the casts of the tuning set (docs/user/bench_real_casts.txt) that meet all four targets
