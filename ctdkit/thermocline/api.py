@@ -157,7 +157,9 @@ class ThermoclineFit:
         else the model's own name.
     rmse_column : float or numpy.ndarray
         RMS difference between the drawn model and the 1 m-binned cast from the
-        shallowest level to ``z_bottom + (z_bottom - z_top)`` [°C].
+        shallowest level the column fit used (``depth_range``/``depth_min``: below a
+        cold surface layer, :func:`~ctdkit.thermocline.batch.cold_surface`) to
+        ``z_bottom + (z_bottom - z_top)`` [°C].
     column : bool or numpy.ndarray
         True where the column stage succeeded: every parameter but
         ``z_max_gradient`` and ``max_gradient`` (from the peak stage) is the column

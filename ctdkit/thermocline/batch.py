@@ -189,7 +189,9 @@ class BatchFit:
         Status code of the column stage (-1: not run).
     rmse_column : numpy.ndarray
         RMS difference between the drawn model and the 1 m-binned cast from the
-        shallowest level to ``z_bottom + (z_bottom - z_top)`` [°C].
+        shallowest level the column fit used (``depth_range``/``depth_min``: below a
+        cold surface layer, :func:`~ctdkit.thermocline.batch.cold_surface`) to
+        ``z_bottom + (z_bottom - z_top)`` [°C].
     depth_min, depth_max : numpy.ndarray
         Depth range of the levels the column fit used [m] (NaN without one).
     cold_surface : numpy.ndarray
