@@ -225,8 +225,18 @@ def guess_sorted(zs: FloatArray, ts: FloatArray, nvalid: np.ndarray) -> Guess:
             # levels that coarsen with depth (an Argo profile: 1-10 m near the surface,
             # 25-50 m below): the median is the deep levels' spacing, too coarse for a
             # thermocline among the fine ones; the grid takes the finer quarter's
-            fine = np.nanpercentile(steps, FINE_QUANTILE, axis=-1) if n else np.zeros(0)
-            dz = np.where(dz > COARSENING * fine, fine, dz)
+            # (only rows whose spacings vary that much can: the percentile sorts)
+            uneven = (
+                np.flatnonzero(
+                    np.nanmax(steps, axis=-1, initial=0.0)
+                    > COARSENING * np.nanmin(steps, axis=-1, initial=np.inf)
+                )
+                if n
+                else np.zeros(0, dtype=int)
+            )
+            if uneven.size:
+                fine = np.nanpercentile(steps[uneven], FINE_QUANTILE, axis=-1)
+                dz[uneven] = np.where(dz[uneven] > COARSENING * fine, fine, dz[uneven])
     dz = np.where(np.isfinite(dz), dz, 1.0)
     zlo = zs[:, 0]
     zhi = np.take_along_axis(zs, np.maximum(nvalid - 1, 0)[:, None], axis=-1)[:, 0]
