@@ -121,6 +121,7 @@ _API: dict[str, dict[str, tuple[str, ...]]] = {
             "NewtonESC",
             "ProfiledNewtonESC",
             "RescanESC",
+            "OracleTracker",
             "ThesisESC",
             "Comparison",
             "TrackMetrics",

@@ -16,8 +16,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ctdkit.esc import ESCConfig, field_from_dataset
-from ctdkit.trackers import TRACKERS, Tracker, make_tracker, track
+from ctdkit.esc import ESCConfig, field_from_dataset, field_from_profiles
+from ctdkit.trackers import TRACKERS, OracleTracker, Tracker, compare_trackers, make_tracker, track
 from ctdkit.trackers.kernels import KINDS, pack, pairwise_sum
 
 CFG = ESCConfig(dt=0.01)
@@ -221,3 +221,103 @@ def test_step_before_reset_still_refused(name):
 def test_pairwise_sum_is_numpy_mean(values):
     a = np.array(values)
     assert pairwise_sum(a, 0, a.size) / a.size == np.mean(a)
+
+
+# -- the oracle bound (issue #16 item 5): a tracker told the true max-gradient depth --------
+#
+# :class:`ctdkit.trackers.OracleTracker` moves the plant towards z*(t) at the traverse
+# speed; its fraction of time within 1 m is the upper bound quoted in
+# docs/user/70_trackers.rst.  Compiled and Python paths agree (1e-12), it beats the
+# trackers on a moving field, and its delay variant loses what it should.
+
+
+def _step(c: float) -> np.ndarray:
+    return 20 - 2 * np.tanh((Z - c) / 1.5)
+
+
+@pytest.fixture(scope="module")
+def jumping():
+    """The step sits at 10 m, jumps to 20 m between 300 s and 360 s, back to 12 m by 900 s."""
+    return field_from_profiles([0, 300, 360, 900], Z, [_step(10), _step(10), _step(20), _step(12)])
+
+
+def test_oracle_is_compiled_and_equals_its_python_step(jumping):
+    o = OracleTracker(jumping)
+    assert type(o) in KINDS and pack(o) is not None
+    r = assert_same_run(jumping, o, CFG, duration=900.0, start_depth=4.0)
+    assert r.metrics.t_first_lock_s == 0.0
+    # told the truth: its estimate is z*(t) itself
+    np.testing.assert_allclose(r.series["estimate"], r.series["z_true"], atol=1e-9)
+
+
+@settings(max_examples=8, deadline=None)
+@given(
+    speed=st.floats(0.05, 1.0),
+    delay=st.sampled_from([0.0, 5.0, 60.0]),
+    start=st.floats(1.0, 29.0),
+    sample_dt=st.sampled_from([0.01, 0.1, 0.25]),
+)
+def test_oracle_compiled_any_parameters(jumping, speed, delay, start, sample_dt):
+    o = OracleTracker(jumping, speed=speed, delay=delay, z_bottom=29.0)
+    assert_same_run(jumping, o, CFG, duration=700.0, start_depth=start, sample_dt=sample_dt,
+                    rng=3)  # fmt: skip
+
+
+def test_oracle_bounds_the_trackers_on_a_jumping_step(jumping):
+    c = compare_trackers(jumping, ["esc-newton", "esc-scan", "esc-rescan"], CFG, duration=900.0,
+                         start_depth=5.0)  # fmt: skip
+    oracle = track(jumping, OracleTracker(jumping), CFG, duration=900.0, start_depth=5.0)
+    best = max(r.metrics.fraction_within_1m or 0.0 for r in c.results.values())
+    f = oracle.metrics.fraction_within_1m
+    # measured: oracle 0.971 (the 10 s transit from 5 m at 0.5 m/s and the vehicle's lag
+    # behind the 10 m jump); the trackers 0.65 (esc-newton), 0.67 (esc-scan), 0.76 (esc-rescan)
+    assert f == pytest.approx(0.971, abs=0.01)
+    assert f > best
+    # the reference never moves faster than the speed: 0.5 m/s × 0.1 s per sample
+    zref = oracle.series["zref"].values
+    assert np.max(np.abs(np.diff(zref))) <= 0.5 * 0.1 + 1e-9
+
+
+def test_a_late_oracle_loses_the_jumps(jumping):
+    on = track(jumping, OracleTracker(jumping), CFG, duration=900.0, start_depth=10.0)
+    late = track(jumping, OracleTracker(jumping, delay=60.0), CFG, duration=900.0,
+                 start_depth=10.0)  # fmt: skip
+    assert late.metrics.tracker == "oracle+60s"
+    # 60 s late at each of the two moves (10 → 20 m, 20 → 12 m): measured 0.980 → 0.790
+    assert on.metrics.fraction_within_1m > 0.97
+    assert late.metrics.fraction_within_1m == pytest.approx(0.790, abs=0.02)
+
+
+def test_oracle_on_a_static_field_goes_to_the_peak():
+    o = OracleTracker(field_from_profiles([0.0], Z, [_step(15)]))
+    r = track("gaussian", o, CFG, duration=100.0, start_depth=5.0)
+    assert abs(float(r.series["z"].values[-1]) - 15.0) < 0.05
+
+
+def test_oracle_on_a_real_dive(shared_data):
+    from ctdkit.esc.recorded import recorded_config
+    from ctdkit.esc.replay import reachable_truth
+    from ctdkit.io import read
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        field = field_from_dataset(read(shared_data / "glider/p5420304.nc"), time_varying=True)
+    cfg = recorded_config(field, CFG)
+    field = reachable_truth(field, cfg)
+    o = OracleTracker(field, z_top=cfg.z_top, z_bottom=cfg.z_bottom)
+    r = assert_same_run(field, o, cfg, duration=1500.0, start_depth=float(field.z_true[0]) - 5)
+    # the docs' table: 0.999 over the whole dive; over its first 1500 s measured 0.993
+    assert r.metrics.fraction_within_1m > 0.98
+
+
+def test_oracle_errors():
+    with pytest.raises(TypeError, match="needs a ctdkit.esc.Field"):
+        OracleTracker("gaussian")
+    f = field_from_profiles([0.0], Z, [_step(15)])
+    with pytest.raises(ValueError, match="delay"):
+        OracleTracker(f, delay=-1.0)
+    with pytest.raises(ValueError, match="speed"):
+        OracleTracker(f, speed=0.0)
+    with pytest.raises(RuntimeError, match="call reset"):
+        OracleTracker(f).step(0.0, 1.0, 0.0)
+    assert math.isnan(OracleTracker(f).estimate)

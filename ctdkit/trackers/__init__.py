@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from ctdkit.trackers.base import TRACKERS, BinnedLeg, LegBins, Ramp, Tracker
 from ctdkit.trackers.newton import NewtonESC, ProfiledNewtonESC
+from ctdkit.trackers.oracle import OracleTracker
 from ctdkit.trackers.rescan import RescanESC
 from ctdkit.trackers.yoyo import (
     AverageGradientBandTracker,
@@ -50,6 +51,7 @@ __all__ = [
     "GradientThresholdTracker",
     "LegBins",
     "NewtonESC",
+    "OracleTracker",
     "PeakGradientTracker",
     "ProfiledNewtonESC",
     "Ramp",

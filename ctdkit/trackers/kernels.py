@@ -38,6 +38,7 @@ from ctdkit._typing import FloatArray
 from ctdkit.esc.plant import Y_NEXT, simulate
 from ctdkit.trackers.base import Tracker
 from ctdkit.trackers.newton import NewtonESC, ProfiledNewtonESC
+from ctdkit.trackers.oracle import OracleTracker
 from ctdkit.trackers.rescan import RescanESC
 from ctdkit.trackers.yoyo import (
     AverageGradientBandTracker,
@@ -48,7 +49,7 @@ from ctdkit.trackers.yoyo import (
 __all__ = ["KINDS", "TP", "TS", "pack", "run_tracker", "tracker_reset", "tracker_step", "unpack"]
 
 # Kinds of tracker (slot KIND of the parameter vector).
-NEWTON, PROFILED, THRESHOLD, PEAK, BAND, RESCANNING = range(6)
+NEWTON, PROFILED, THRESHOLD, PEAK, BAND, RESCANNING, ORACLE = range(7)
 
 # Named slots of the parameter vector.
 KIND, TOP, BOT, SPEED, TOL, BIN, KMIN, NBINS = range(8)
@@ -56,7 +57,8 @@ OMEGA_N, A2_N, KNEWTON, VMAX, TRUST, MEMORY, WARMUP, FLAT = range(8, 16)
 SRANGE, RESCAN, GREF, THRTC, THRBOT, THRTOP, ZSPAN = range(16, 23)
 FRACTION, EXTENSION, GMIN, REPROFILE, MINBAND = range(23, 28)  # FRACTION: also esc-rescan's
 RRANGE, WMEMORY, SETTLE, EVERY = range(28, 32)
-TPSIZE = 32
+DELAY = 32  # the oracle's information delay [s]
+TPSIZE = 33
 
 # Named slots of the state vector.
 EST, MODE, RT, RZREF, RTARGET, CUR0, CUR1 = range(7)
@@ -86,6 +88,7 @@ KINDS: dict[type, int] = {
     PeakGradientTracker: PEAK,
     AverageGradientBandTracker: BAND,
     RescanESC: RESCANNING,
+    OracleTracker: ORACLE,
 }
 
 
@@ -114,6 +117,7 @@ class TP:
     )
     FRACTION, EXTENSION, G_MIN, REPROFILE, MIN_BAND = FRACTION, EXTENSION, GMIN, REPROFILE, MINBAND
     RESCAN_RANGE, WATCH_MEMORY, SETTLE, EVERY = RRANGE, WMEMORY, SETTLE, EVERY
+    DELAY = DELAY
     SIZE = TPSIZE
 
 
@@ -183,6 +187,10 @@ def pack(tracker: Tracker, margin: float = 10.0) -> FloatArray | None:
             newton.warmup,
             newton.flat_gradient,
         )
+    if kind == ORACLE:
+        o: OracleTracker = tracker  # type: ignore[assignment]
+        p[SPEED], p[DELAY], p[NBINS] = o.ramp.speed, o.delay, o.times.size
+        return p
     if kind != NEWTON:
         t: ProfiledNewtonESC | GradientThresholdTracker = tracker  # type: ignore[assignment]
         p[SPEED], p[TOL], p[BIN] = t.ramp.speed, t.tolerance, t.profile.bins.bin_size
@@ -220,8 +228,14 @@ def pack(tracker: Tracker, margin: float = 10.0) -> FloatArray | None:
     return p
 
 
-def new_state(p: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Empty state vector and bin table for the parameters ``p``."""
+def new_state(p: FloatArray, tracker: Tracker | None = None) -> tuple[FloatArray, FloatArray]:
+    """Empty state vector and bin table for the parameters ``p``.
+
+    The oracle's "bin table" is its truth table (rows: times [s], depths [m]; ``tracker``).
+    """
+    if int(p[KIND]) == ORACLE:
+        o: OracleTracker = tracker  # type: ignore[assignment]
+        return np.zeros(TSSIZE), np.ascontiguousarray(np.vstack([o.times, o.z_true]))
     nb = 0 if math.isnan(p[NBINS]) else int(p[NBINS])
     return np.zeros(TSSIZE), np.zeros((4, nb))
 
@@ -233,6 +247,8 @@ def unpack(tracker: Tracker, p: FloatArray, s: FloatArray) -> None:
     """
     kind = int(p[KIND])
     tracker.estimate = float(s[EST])
+    if kind == ORACLE:
+        return
     tracker.mode = NEWTON_MODE_NAMES[int(s[NMODE])] if kind == NEWTON else MODE_NAMES[int(s[MODE])]
     if kind == NEWTON:
         tracker.coefficients = (float(s[NC0]), float(s[NC1]), float(s[NC2]))  # type: ignore[attr-defined]
@@ -679,6 +695,32 @@ def rescan_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
     return ref
 
 
+# -- OracleTracker ---------------------------------------------------------------------
+
+
+@jit
+def interp1(x, xp, fp):  # noqa: ANN001, ANN201
+    """``numpy.interp(x, xp, fp)`` for one ``x`` (the same formula, the same rounding)."""
+    n = xp.shape[0]
+    if n == 1 or x <= xp[0]:
+        return fp[0]
+    if x >= xp[n - 1]:
+        return fp[n - 1]
+    j = np.searchsorted(xp, x, side="right") - 1
+    if x == xp[j]:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    return slope * (x - xp[j]) + fp[j]
+
+
+@jit
+def oracle_step(s, p, truth, t):  # noqa: ANN001, ANN201
+    """:meth:`OracleTracker.step`: ramp towards the truth z*(t − delay) (rows of ``truth``)."""
+    s[EST] = interp1(pmax(t - p[DELAY], 0.0), truth[0], truth[1])
+    ramp_go(s, p, s[EST])
+    return ramp_advance(s, p, t)
+
+
 # -- the yo-yo trackers ----------------------------------------------------------------
 
 
@@ -825,6 +867,9 @@ def tracker_reset(s, p, bins, t, z):  # noqa: ANN001, ANN201
     if kind == NEWTON:
         newton_reset(s, p, t, z)
         s[EST] = s[NEST]
+    elif kind == ORACLE:
+        ramp_reset(s, p, t, z)
+        s[EST] = math.nan
     elif kind == PROFILED or kind == RESCANNING:
         s[SCANR] = p[SRANGE]
         rescan_reset(s, p, bins, t, z)
@@ -851,6 +896,8 @@ def tracker_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
         return profiled_step(s, p, bins, t, z, y)
     if kind == RESCANNING:
         return rescan_step(s, p, bins, t, z, y)
+    if kind == ORACLE:
+        return oracle_step(s, p, bins, t)
     return _yoyo_step(s, p, bins, kind, t, z, y)
 
 

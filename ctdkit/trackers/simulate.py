@@ -380,7 +380,7 @@ def _run_compiled(
     per-sample draws of :meth:`Plant.run`); at the end the tracker's
     ``estimate`` and ``mode`` are those of the compiled state.
     """
-    s, bins = new_state(p)
+    s, bins = new_state(p, tracker)
     n = plant.remaining
     t_s, est_s = np.empty(n_samples), np.empty(n_samples)
     rows = run_tracker(
