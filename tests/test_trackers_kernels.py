@@ -163,6 +163,9 @@ def fading():
         ({}, 1),  # the fade at 10 m: one re-scan, then it holds 20 m
         ({"fraction": 0.01, "every": 200.0}, 5),  # the timer
         ({"every": 250.0, "rescan_range": None, "rescan": 400.0}, 4),  # full traverses; inner timer
+        # the timer backs off: at 245 s (same peak: next in 400 s), 743 s (moves to 20 m: 200 s
+        # again), 1020 s (same: 400 s, past the end); a fixed 200 s timer: 5 re-scans
+        ({"fraction": 0.01, "every": 200.0, "backoff": 2.0}, 3),
     ],
 )
 def test_compiled_rescan_on_a_fading_step(fading, options, rescans):
@@ -178,14 +181,16 @@ def test_compiled_rescan_on_a_fading_step(fading, options, rescans):
     memory=st.floats(2.0, 60.0),
     settle=st.floats(0.0, 120.0),
     every=st.one_of(st.none(), st.floats(60.0, 400.0)),
+    backoff=st.sampled_from([1.0, 1.5, 2.0, 4.0]),
     search_range=st.one_of(st.none(), st.floats(2.0, 10.0)),
     rescan_range=st.one_of(st.none(), st.floats(2.0, 20.0)),
     start=st.floats(1.0, 29.0),
 )
 def test_compiled_rescan_any_parameters(
-    fading, fraction, memory, settle, every, search_range, rescan_range, start
+    fading, fraction, memory, settle, every, backoff, search_range, rescan_range, start
 ):
-    options = {"fraction": fraction, "memory": memory, "settle": settle, "every": every}
+    options = {"fraction": fraction, "memory": memory, "settle": settle, "every": every,
+               "backoff": backoff}  # fmt: skip
     ranges = {"search_range": search_range, "rescan_range": rescan_range}
     trk = make_tracker("esc-rescan", CFG, **options, **ranges)
     assert_same_run(fading, trk, CFG, duration=1000.0, start_depth=start, rng=1, sample_dt=0.05)

@@ -58,7 +58,8 @@ SRANGE, RESCAN, GREF, THRTC, THRBOT, THRTOP, ZSPAN = range(16, 23)
 FRACTION, EXTENSION, GMIN, REPROFILE, MINBAND = range(23, 28)  # FRACTION: also esc-rescan's
 RRANGE, WMEMORY, SETTLE, EVERY = range(28, 32)
 DELAY = 32  # the oracle's information delay [s]
-TPSIZE = 33
+BACKOFF = 33  # esc-rescan: growth of the timer after a re-scan that found the same peak
+TPSIZE = 34
 
 # Named slots of the state vector.
 EST, MODE, RT, RZREF, RTARGET, CUR0, CUR1 = range(7)
@@ -66,8 +67,8 @@ PFDONE, PFREC, PFFIRST, PFLAST = range(7, 11)
 NEST, NORIGIN, NT0, NT, NSWEEP, NMODE, NC0, NC1, NC2, NLO, NHI = range(11, 22)
 NSUM = 22  # 8 exponentially weighted sums follow: Σw, Σu, Σu², Σu³, Σu⁴, Σy, Σuy, Σu²y
 TNEWTON, GCUR, DOWN, DETECTED, EXIT, YTOP, YBOT, MEAN, TPROFILE, OVERFLOW = range(30, 40)
-SCANR, WMEAN, WBEST, THAND, TLAST, RESCANS = range(40, 46)
-TSSIZE = 46
+SCANR, WMEAN, WBEST, THAND, TLAST, RESCANS, INTERVAL, BEFORE = range(40, 48)
+TSSIZE = 48
 
 # Rows of the bin table: sums and counts of the yo-yo leg (0) and of the full profile (1).
 SUM0, CNT0, SUM1, CNT1 = range(4)
@@ -117,7 +118,7 @@ class TP:
     )
     FRACTION, EXTENSION, G_MIN, REPROFILE, MIN_BAND = FRACTION, EXTENSION, GMIN, REPROFILE, MINBAND
     RESCAN_RANGE, WATCH_MEMORY, SETTLE, EVERY = RRANGE, WMEMORY, SETTLE, EVERY
-    DELAY = DELAY
+    DELAY, BACKOFF = DELAY, BACKOFF
     SIZE = TPSIZE
 
 
@@ -138,13 +139,15 @@ class TS:
     C0, C1, C2, LO, HI, SUMS = NC0, NC1, NC2, NLO, NHI, NSUM
     T_NEWTON, G, DOWN, DETECTED, EXIT, TOP, BOTTOM = TNEWTON, GCUR, DOWN, DETECTED, EXIT, YTOP, YBOT
     MEAN, T_PROFILE, OVERFLOW = MEAN, TPROFILE, OVERFLOW
-    SEARCH_RANGE, WATCH_MEAN, WATCH_BEST, T_HAND, T_LAST, RESCANS = (
+    SEARCH_RANGE, WATCH_MEAN, WATCH_BEST, T_HAND, T_LAST, RESCANS, INTERVAL, BEFORE = (
         SCANR,
         WMEAN,
         WBEST,
         THAND,
         TLAST,
         RESCANS,
+        INTERVAL,
+        BEFORE,
     )
     SIZE = TSSIZE
 
@@ -201,12 +204,13 @@ def pack(tracker: Tracker, margin: float = 10.0) -> FloatArray | None:
         p[SRANGE], p[RESCAN] = _nan(tracker.search_range), _nan(tracker.rescan)
     if kind == RESCANNING:
         r: RescanESC = outer  # type: ignore[assignment]
-        p[RRANGE], p[FRACTION], p[WMEMORY], p[SETTLE], p[EVERY] = (
+        p[RRANGE], p[FRACTION], p[WMEMORY], p[SETTLE], p[EVERY], p[BACKOFF] = (
             _nan(r.again.search_range),
             r.fraction,
             r.memory,
             r.settle,
             _nan(r.every),
+            r.backoff,
         )
     elif kind == THRESHOLD:
         p[GREF], p[THRTC], p[THRBOT], p[THRTOP], p[ZSPAN] = (
@@ -663,6 +667,8 @@ def rescan_reset(s, p, bins, t, z):  # noqa: ANN001, ANN201
     profiled_scan(s, p, bins, t, z, z)
     s[EST] = math.nan
     s[RESCANS] = 0.0
+    s[INTERVAL] = math.inf if math.isnan(p[EVERY]) else p[EVERY]
+    s[BEFORE] = math.nan
     rescan_watch(s, t)
 
 
@@ -677,6 +683,9 @@ def rescan_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
         return ref
     if not math.isfinite(s[THAND]):  # hand-over at this step
         s[THAND] = t
+        if math.isfinite(s[BEFORE]) and not math.isnan(p[EVERY]):
+            moved = abs(s[EST] - s[BEFORE]) > 1.0
+            s[INTERVAL] = p[EVERY] if moved else s[INTERVAL] * p[BACKOFF]
     dt = t - s[TLAST]
     s[TLAST] = t
     if not math.isfinite(s[WMEAN]):
@@ -686,8 +695,9 @@ def rescan_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
     if t - s[THAND] >= p[SETTLE]:
         s[WBEST] = pmax(s[WBEST], s[WMEAN])
     faded = s[WBEST] > 0 and s[WMEAN] < p[FRACTION] * s[WBEST]
-    due = not math.isnan(p[EVERY]) and t - s[THAND] >= p[EVERY]
+    due = t - s[THAND] >= s[INTERVAL]
     if faded or due:
+        s[BEFORE] = s[EST]
         s[SCANR] = p[RRANGE]  # the later traverses: RescanESC.again
         profiled_scan(s, p, bins, t, z, z)  # a new traverse from where the vehicle is
         s[RESCANS] += 1.0

@@ -8,7 +8,9 @@ peak and starts a new traverse (:class:`ProfiledNewtonESC`'s search phase)
 when that gradient has *faded*: its running mean (time constant ``memory``)
 fell below ``fraction`` of the best running mean since the last hand-over.
 An optional timer (``every``) re-scans anyway, for a peak that keeps its
-strength while another one grows.
+strength while another one grows; with ``backoff`` > 1 the timer waits longer
+after each re-scan that finds the peak it left, so that a steady field pays
+for ever fewer traverses.
 
 The tracker's step logic is :class:`ProfiledNewtonESC`'s, unchanged: the
 policy only decides when to start a new traverse from the depth where the
@@ -46,6 +48,13 @@ class RescanESC(Tracker):
         and Newton's warm-up measure off the peak).
     every : float, optional
         Also re-scan this long after each hand-over [s]; default only on a fade.
+    backoff : float, default 1
+        After a re-scan that hands over within 1 m of the estimate it left
+        (the same peak), the timer's interval grows by this factor; a re-scan
+        that moves the estimate farther resets it to ``every``.  1: a fixed
+        timer.  A steady peak is then re-scanned ever less often (``every``,
+        then 2×, 4×, … with 2) while a field that keeps moving is re-scanned
+        every ``every`` seconds.
     search_range : float or None, default 6
         Half-height of the *first* traverse about the start depth [m] (the
         ``esc-scan`` start); None: the full range between the limits.
@@ -65,7 +74,10 @@ class RescanESC(Tracker):
     -----
     With ŷ the running mean, ŷ(t + Δt) = ŷ + (y − ŷ)·Δt/τ, τ = ``memory``, and
     ŷ_best = max ŷ over the time since hand-over + ``settle``, a traverse
-    restarts when ŷ < ``fraction``·ŷ_best (and ŷ_best > 0).  :attr:`estimate`
+    restarts when ŷ < ``fraction``·ŷ_best (and ŷ_best > 0), or when the timer's
+    interval I has passed since the hand-over: I₀ = ``every``,
+    I_{k+1} = ``backoff``·I_k after a re-scan that found the peak it left
+    (|Ẑ_new − Ẑ_old| ≤ 1 m), I₀ again after one that moved.  :attr:`estimate`
     keeps the last estimate during a traverse (the vehicle still knows where the
     peak was); :attr:`rescans` counts the traverses after the first.
 
@@ -91,6 +103,7 @@ class RescanESC(Tracker):
         memory: float = 30.0,
         settle: float = 60.0,
         every: float | None = None,
+        backoff: float = 1.0,
         search_range: float | None = 6.0,
         rescan_range: float | None = 15.0,
         speed: float = 0.5,
@@ -104,6 +117,9 @@ class RescanESC(Tracker):
         self.memory = check_positive(memory, "memory")
         self.settle = check_positive(settle, "settle", allow_zero=True)
         self.every = None if every is None else check_positive(every, "every")
+        self.backoff = check_positive(backoff, "backoff")
+        if self.backoff < 1.0:
+            raise ValueError(f"backoff must be >= 1; found {backoff!r}")
         common = {"speed": speed, "z_top": z_top, "z_bottom": z_bottom, **newton}
         self.first = ProfiledNewtonESC(search_range=search_range, **common)
         self.again = ProfiledNewtonESC(search_range=rescan_range, **common)
@@ -116,6 +132,8 @@ class RescanESC(Tracker):
         self.estimate = math.nan
         self.mode = self.inner.mode
         self.rescans = 0
+        self._interval = math.inf if self.every is None else self.every
+        self._before = math.nan
         self._watch(t)
 
     def _watch(self, t: float) -> None:
@@ -134,6 +152,10 @@ class RescanESC(Tracker):
             return ref
         if not math.isfinite(self._t_hand):  # hand-over at this step
             self._t_hand = t
+            if math.isfinite(self._before) and self.every is not None:
+                # the re-scan found the peak it left: look less often; a new one: as often again
+                moved = abs(self.estimate - self._before) > 1.0
+                self._interval = self.every if moved else self._interval * self.backoff
         dt, self._t_last = t - self._t_last, t
         if not math.isfinite(self._mean):
             self._mean = y
@@ -142,8 +164,9 @@ class RescanESC(Tracker):
         if t - self._t_hand >= self.settle:
             self._best = max(self._best, self._mean)
         faded = self._best > 0 and self._mean < self.fraction * self._best
-        due = self.every is not None and t - self._t_hand >= self.every
+        due = t - self._t_hand >= self._interval
         if faded or due:
+            self._before = self.estimate
             self.inner = self.again
             self.inner.reset(t, z)  # a new traverse from where the vehicle is
             self.mode = self.inner.mode
