@@ -135,8 +135,31 @@ def nearest_leg(field):
     return field_from_profiles(times, field.depth, rows, name="nearest leg", substeps=1)
 
 
+#: The re-scan timer with back-off, measured beside the defaults (a row, not a default):
+#: chosen on the tuning set, where neighbouring settings give the lake chain 87-94 %.
+TIMER = {"a2": 0.4, "every": 1200.0, "backoff": 2.0}
+TIMER_ROW = "esc-rescan+timer"
+#: Information delays [s] of the oracle rows beside the kinematic oracle (delay 0).
+ORACLE_DELAYS = (60.0,)
+
+
+def bounds(field, fcfg: ESCConfig, z0: float, duration: float) -> list:
+    """The oracle's runs on ``field`` (kinematic, then each of :data:`ORACLE_DELAYS`)."""
+    from ctdkit.trackers import OracleTracker
+
+    runs = []
+    for delay in (0.0, *ORACLE_DELAYS):
+        o = OracleTracker(field, delay=delay, z_top=fcfg.z_top, z_bottom=fcfg.z_bottom)
+        runs.append(track(field, o, fcfg, duration=duration, start_depth=z0, rng=0))
+    return runs
+
+
 def recorded(cfg: ESCConfig, data: Path | None) -> pd.DataFrame:
-    """Every tracker on the recorded T(z, t) fields (chain, glider logs); table + figure."""
+    """Every tracker on the recorded T(z, t) fields (chain, glider logs); table + figure.
+
+    Beside the trackers: the oracle bounds (:func:`bounds`) and ``esc-rescan`` with the
+    re-scan timer :data:`TIMER` (row :data:`TIMER_ROW`).
+    """
     from ctdkit.esc.recorded import recorded_config, truth_flags
     from ctdkit.esc.replay import reachable_truth, scaled_field
     from ctdkit.trackers import truth_columns
@@ -144,33 +167,48 @@ def recorded(cfg: ESCConfig, data: Path | None) -> pd.DataFrame:
     if data is None:
         print("../shared/data not found: no recorded fields")
         return pd.DataFrame()
-    rows, runs = [], {}
+    rows, runs, timers = [], {}, {}
     for (rel, label), held in [(r, False) for r in RECORDED] + [(r, True) for r in HELD_BACK]:
         t0 = time.perf_counter()
         field = recorded_field(data, rel)
         fcfg = recorded_config(field, cfg)
         scaled, scale = scaled_field(field)
         c = compare(scaled, TRACKERS, fcfg, time_scale=1.0)
-        flags = truth_flags(reachable_truth(scaled, fcfg), fcfg)
+        truth = reachable_truth(scaled, fcfg)
+        flags = truth_flags(truth, fcfg)
         runs[label] = c
         span = float(scaled.times[-1])
-        for r in c.results.values():
+        duration = c.results["esc"].metrics.duration_s
+        timer = track(truth, make_tracker("esc-rescan", fcfg, **TIMER), fcfg, duration=duration,
+                      start_depth=c.start_depth, rng=0)  # fmt: skip
+        timers[label] = timer
+        extra = [*bounds(truth, fcfg, c.start_depth, duration), timer]
+        for r in [*c.results.values(), *extra]:
+            name = TIMER_ROW if r is timer else r.metrics.tracker
             rows.append({"field": label, "held_back": held, "time_scale": round(scale, 2),
                          "span_s": round(span), "z_bottom": fcfg.z_bottom,
-                         **r.metrics.row(), **truth_columns(r, flags)})  # fmt: skip
+                         **r.metrics.row(), "tracker": name,
+                         **truth_columns(r, flags)})  # fmt: skip
         print(f"{label}: {time.perf_counter() - t0:.0f} s")
     df = rounded(pd.DataFrame(rows))
     df.to_csv(DOCS / "user" / "trackers_recorded.csv", index=False)
     print(to_markdown(df))
-    goal = df[df["tracker"].isin(["esc-newton", "esc-scan", "esc-profile", "esc-rescan"])]
-    best = goal.groupby("field", sort=False)[["fraction_within_1m", "fraction_within_1m_clear"]]
-    print("best improved ESC per field:\n" + to_markdown(best.max().reset_index()))
+    improved = ["esc-newton", "esc-scan", "esc-profile", "esc-rescan"]
+    cols = ["fraction_within_1m", "fraction_within_1m_clear"]
+    with_timer = [*improved, TIMER_ROW]
+    for what, names in (("improved ESC", improved), ("improved ESC or timer", with_timer)):
+        best = df[df["tracker"].isin(names)].groupby("field", sort=False)[cols].max()
+        print(f"best {what} per field:\n" + to_markdown(best.reset_index()))
+    oracle = df[df["tracker"].str.startswith("oracle")].pivot(index="field", columns="tracker",
+                                                                values=cols[0])  # fmt: skip
+    print("oracle bounds (fraction within 1 m):\n" + to_markdown(oracle.reset_index()))
     static = DOCS / "_static"
     fields = list(runs)
     fig, axes = plt.subplots(2, 1, figsize=(11, 7.5), layout="constrained", sharex=True)
-    width = 0.8 / len(TRACKERS)
+    bars_of = [*TRACKERS, TIMER_ROW]
+    width = 0.8 / len(bars_of)
     x = np.arange(len(fields))
-    for i, name in enumerate(TRACKERS):
+    for i, name in enumerate(bars_of):
         sub = df[df["tracker"] == name].set_index("field").reindex(fields)
         bars = axes[0].bar(x + i * width, sub["fraction_within_1m"].fillna(0.0), width, label=name)
         clear = sub["fraction_within_1m_clear"].astype(float).fillna(0.0)
@@ -178,18 +216,24 @@ def recorded(cfg: ESCConfig, data: Path | None) -> pd.DataFrame:
         axes[1].bar(x + i * width, sub["energy_J"] / sub["span_s"], width,
                     color=bars.patches[0].get_facecolor())  # fmt: skip
     axes[1].set_xticks(x + 0.4 - width / 2, fields, rotation=30, ha="right", fontsize="small")
+    for name, style in (("oracle", "-"), *((f"oracle+{d:g}s", "--") for d in ORACLE_DELAYS)):
+        sub = df[df["tracker"] == name].set_index("field").reindex(fields)
+        axes[0].hlines(sub["fraction_within_1m"].astype(float), x - width, x + 0.8, color="k",
+                       ls=style, lw=1.5, label=f"{name} (bound)")  # fmt: skip
     axes[0].axhline(0.9, color="k", ls=":", lw=1)
     axes[0].axvline(len(RECORDED) - 0.1, color="0.5", lw=1)
     axes[0].set(ylabel="fraction of time within 1 m\n(after first lock; –: over the clear time)",
-                ylim=(0, 1))  # fmt: skip
+                ylim=(0, 1.05))  # fmt: skip
     axes[1].set(ylabel="mean thruster power [W]")
-    axes[1].legend(*axes[0].get_legend_handles_labels(), fontsize="small", ncol=4, loc="upper left")
+    axes[1].legend(*axes[0].get_legend_handles_labels(), fontsize="small", ncol=4, loc="upper left",
+                   framealpha=0.9)  # fmt: skip
     fig.savefig(static / "trackers_recorded.png", dpi=80)
     plt.close(fig)
     lake = runs.get("Sparkling Lake chain")
     if lake is not None:
         keep = ("esc", "esc-scan", "esc-rescan", "peak")
         sub = {k: v for k, v in lake.results.items() if k in keep}
+        sub[TIMER_ROW] = timers["Sparkling Lake chain"]
         fig, ax = plt.subplots(figsize=(10, 4.2), layout="constrained")
         plot_tracks(sub, ax=ax, variable="estimate")
         ax.set_xlabel("replay time [s] (199 days replayed 199× faster)")
