@@ -154,6 +154,47 @@ def bounds(field, fcfg: ESCConfig, z0: float, duration: float) -> list:
     return runs
 
 
+#: Information delays [s] of the bound table (:func:`bounds_table`).
+SWEEP_DELAYS = (0.0, 30.0, 60.0, 120.0, 300.0)
+
+
+def bounds_table(cfg: ESCConfig, data: Path | None) -> pd.DataFrame:
+    """The oracle's fraction within 1 m on every recorded field: delays, and half the speed.
+
+    Writes ``docs/user/trackers_bounds.csv`` (percent, raw / over the clear time).
+    """
+    from ctdkit.esc.recorded import recorded_config, truth_flags
+    from ctdkit.esc.replay import reachable_truth, scaled_field
+    from ctdkit.trackers import OracleTracker, default_start, truth_columns
+
+    if data is None:
+        print("../shared/data not found: no recorded fields")
+        return pd.DataFrame()
+    rows = []
+    for rel, label in (*RECORDED, *HELD_BACK):
+        field = recorded_field(data, rel)
+        fcfg = recorded_config(field, cfg)
+        scaled = scaled_field(field)[0]
+        truth = reachable_truth(scaled, fcfg)
+        flags = truth_flags(truth, fcfg)
+        duration = max(2500.0, float(scaled.times[-1]))
+        z0 = default_start(truth, fcfg)
+        row = {"field": label}
+        for speed, delay in [(0.5, d) for d in SWEEP_DELAYS] + [(0.25, 0.0)]:
+            o = OracleTracker(truth, speed=speed, delay=delay, z_top=fcfg.z_top,
+                              z_bottom=fcfg.z_bottom)  # fmt: skip
+            r = track(truth, o, fcfg, duration=duration, start_depth=z0, rng=0)
+            clear = truth_columns(r, flags)["fraction_within_1m_clear"]
+            key = f"{delay:g} s" if speed == 0.5 else f"{speed:g} m/s"
+            row[key] = f"{100 * r.metrics.fraction_within_1m:.1f} / {100 * (clear or 0.0):.1f}"
+        rows.append(row)
+    df = pd.DataFrame(rows)
+    df.to_csv(DOCS / "user" / "trackers_bounds.csv", index=False)
+    print(to_markdown(df))
+    print("wrote docs/user/trackers_bounds.csv")
+    return df
+
+
 def recorded(cfg: ESCConfig, data: Path | None) -> pd.DataFrame:
     """Every tracker on the recorded T(z, t) fields (chain, glider logs); table + figure.
 
@@ -392,12 +433,16 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="only the goal sweep and speed")
     ap.add_argument("--recorded", action="store_true", help="only the recorded T(z, t) comparison")
     ap.add_argument("--no-recorded", action="store_true", help="skip the recorded comparison")
+    ap.add_argument("--bounds", action="store_true", help="only the oracle bounds")
     ap.add_argument("--speed", action="store_true", help="only the speed table")
     args = ap.parse_args()
     cfg = ESCConfig(dt=args.dt)
     data = shared_data()
     if args.recorded:
         recorded(cfg, data)
+        return
+    if args.bounds:
+        bounds_table(cfg, data)
         return
     if args.speed:
         print(speed().to_string(index=False))
@@ -410,6 +455,7 @@ def main() -> None:
     suite(cfg, args.duration, data)
     if not args.no_recorded:
         recorded(cfg, data)
+        bounds_table(cfg, data)
 
 
 if __name__ == "__main__":
