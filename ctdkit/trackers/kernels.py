@@ -1,7 +1,8 @@
 r"""The built-in trackers compiled into the closed loop: state vector, named slots, one loop.
 
 :func:`ctdkit.trackers.track` runs a built-in tracker (``esc-newton``,
-``esc-scan``, ``esc-profile``, ``esc-rescan``, ``threshold``, ``peak``, ``band``) through
+``esc-scan``, ``esc-profile``, ``esc-rescan``, ``threshold``, ``peak``, ``band``,
+and the benchmark bound :class:`~ctdkit.trackers.oracle.OracleTracker`) through
 :func:`run_tracker`: the tracker's step logic, the reference ramp between two
 samples and the compiled plant (:func:`ctdkit.esc.plant.simulate`) in one
 compiled loop, which never returns to Python between samples.
@@ -10,8 +11,9 @@ The tracker is a parameter vector (:func:`pack`, slots of :class:`TP`), a
 state vector (slots of :class:`TS`) and a bin table (rows :data:`SUM0`,
 :data:`CNT0` for the yo-yo's current leg and :data:`SUM1`, :data:`CNT1` for
 the full profile, one column per depth bin ``[k·bin_size, (k+1)·bin_size)``
-from ``k = p[KMIN]``).  Each function here is the compiled twin of one method
-of the Python classes (:class:`~ctdkit.trackers.base.Ramp`,
+from ``k = p[KMIN]``; the oracle's table holds its truth instead: times, depths).
+Each function here is the compiled twin of one method of the Python classes
+(:class:`~ctdkit.trackers.base.Ramp`,
 :class:`~ctdkit.trackers.base.LegBins`, :class:`~ctdkit.trackers.base.BinnedLeg`,
 :class:`~ctdkit.trackers.base.FullProfile`,
 :class:`~ctdkit.trackers.newton.NewtonESC`, ...; :func:`rescan_step` wraps

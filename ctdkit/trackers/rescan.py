@@ -75,9 +75,9 @@ class RescanESC(Tracker):
     With ŷ the running mean, ŷ(t + Δt) = ŷ + (y − ŷ)·Δt/τ, τ = ``memory``, and
     ŷ_best = max ŷ over the time since hand-over + ``settle``, a traverse
     restarts when ŷ < ``fraction``·ŷ_best (and ŷ_best > 0), or when the timer's
-    interval I has passed since the hand-over: I₀ = ``every``,
-    I_{k+1} = ``backoff``·I_k after a re-scan that found the peak it left
-    (|Ẑ_new − Ẑ_old| ≤ 1 m), I₀ again after one that moved.  :attr:`estimate`
+    interval has passed since the hand-over: ``every`` at first, multiplied by
+    ``backoff`` after each re-scan that hands over within 1 m of the estimate it
+    left, ``every`` again after one that moved farther.  :attr:`estimate`
     keeps the last estimate during a traverse (the vehicle still knows where the
     peak was); :attr:`rescans` counts the traverses after the first.
 
