@@ -325,4 +325,8 @@ def test_oracle_errors():
         OracleTracker(f, speed=0.0)
     with pytest.raises(RuntimeError, match="call reset"):
         OracleTracker(f).step(0.0, 1.0, 0.0)
+    months = field_from_profiles([0.0, 90 * 86400.0], Z, [_step(10), _step(15)])
+    months = type(months)(**{**months.__dict__, "recorded": True})
+    with pytest.raises(ValueError, match="scaled_field"):  # track() would replay it faster
+        OracleTracker(months)
     assert math.isnan(OracleTracker(f).estimate)

@@ -99,6 +99,15 @@ class OracleTracker(Tracker):
                 f"OracleTracker needs a ctdkit.esc.Field (times, z_true); found {type(field)!r}"
             )
         if getattr(field, "recorded", False):
+            from ctdkit.esc.recorded import MAX_SPAN  # not at import: ctdkit.esc loads numba
+
+            span = float(times[-1] - times[0])
+            if span > MAX_SPAN * (1 + 1e-9):
+                raise ValueError(
+                    f"OracleTracker: the recorded field spans {span:.0f} s, more than one day "
+                    f"({MAX_SPAN:.0f} s), and track() replays it faster; pass the field as it "
+                    "runs: ctdkit.esc.replay.scaled_field(field)[0]"
+                )
             field = field.truth_within(self.z_top, self.z_bottom)
         #: Times [s] and true max-gradient depths [m] the oracle is told.
         self.times: FloatArray = np.ascontiguousarray(field.times, dtype=np.float64)
