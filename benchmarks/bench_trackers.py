@@ -6,8 +6,10 @@ Run on demand from the repository root (≈ 1 min on the shared 2-core machine):
 
 Writes ``docs/user/trackers_suite.csv`` (the table of docs/user/70_trackers.rst),
 ``docs/user/trackers_goal.csv``, ``docs/user/trackers_recorded.csv`` (recorded
-T(z, t): the lake chain and glider logs; ``--recorded`` runs only that) and the
-figures ``docs/_static/trackers_*.png``,
+T(z, t): the lake chain and glider logs, with the oracle bounds and the
+back-off re-scan timer beside the trackers; ``--recorded`` runs only that),
+``docs/user/trackers_bounds.csv`` (the oracle at information delays 0-300 s;
+``--bounds`` runs only that) and the figures ``docs/_static/trackers_*.png``,
 and prints everything.  Real casts are taken from ``../shared/data`` when found.
 ``--speed`` prints only the speed table (CPU time of ``track()`` per tracker:
 compiled loop, Python ``step()`` path, original (for esc-rescan, newer than the
