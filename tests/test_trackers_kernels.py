@@ -16,8 +16,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ctdkit.esc import ESCConfig, field_from_dataset
-from ctdkit.trackers import TRACKERS, Tracker, make_tracker, track
+from ctdkit.esc import ESCConfig, field_from_dataset, field_from_profiles
+from ctdkit.trackers import TRACKERS, OracleTracker, Tracker, compare_trackers, make_tracker, track
 from ctdkit.trackers.kernels import KINDS, pack, pairwise_sum
 
 CFG = ESCConfig(dt=0.01)
@@ -163,6 +163,9 @@ def fading():
         ({}, 1),  # the fade at 10 m: one re-scan, then it holds 20 m
         ({"fraction": 0.01, "every": 200.0}, 5),  # the timer
         ({"every": 250.0, "rescan_range": None, "rescan": 400.0}, 4),  # full traverses; inner timer
+        # the timer backs off: at 245 s (same peak: next in 400 s), 743 s (moves to 20 m: 200 s
+        # again), 1020 s (same: 400 s, past the end); a fixed 200 s timer: 5 re-scans
+        ({"fraction": 0.01, "every": 200.0, "backoff": 2.0}, 3),
     ],
 )
 def test_compiled_rescan_on_a_fading_step(fading, options, rescans):
@@ -178,14 +181,16 @@ def test_compiled_rescan_on_a_fading_step(fading, options, rescans):
     memory=st.floats(2.0, 60.0),
     settle=st.floats(0.0, 120.0),
     every=st.one_of(st.none(), st.floats(60.0, 400.0)),
+    backoff=st.sampled_from([1.0, 1.5, 2.0, 4.0]),
     search_range=st.one_of(st.none(), st.floats(2.0, 10.0)),
     rescan_range=st.one_of(st.none(), st.floats(2.0, 20.0)),
     start=st.floats(1.0, 29.0),
 )
 def test_compiled_rescan_any_parameters(
-    fading, fraction, memory, settle, every, search_range, rescan_range, start
+    fading, fraction, memory, settle, every, backoff, search_range, rescan_range, start
 ):
-    options = {"fraction": fraction, "memory": memory, "settle": settle, "every": every}
+    options = {"fraction": fraction, "memory": memory, "settle": settle, "every": every,
+               "backoff": backoff}  # fmt: skip
     ranges = {"search_range": search_range, "rescan_range": rescan_range}
     trk = make_tracker("esc-rescan", CFG, **options, **ranges)
     assert_same_run(fading, trk, CFG, duration=1000.0, start_depth=start, rng=1, sample_dt=0.05)
@@ -221,3 +226,107 @@ def test_step_before_reset_still_refused(name):
 def test_pairwise_sum_is_numpy_mean(values):
     a = np.array(values)
     assert pairwise_sum(a, 0, a.size) / a.size == np.mean(a)
+
+
+# -- the oracle bound (issue #16 item 5): a tracker told the true max-gradient depth --------
+#
+# :class:`ctdkit.trackers.OracleTracker` moves the plant towards z*(t) at the traverse
+# speed; its fraction of time within 1 m is the upper bound quoted in
+# docs/user/70_trackers.rst.  Compiled and Python paths agree (1e-12), it beats the
+# trackers on a moving field, and its delay variant loses what it should.
+
+
+def _step(c: float) -> np.ndarray:
+    return 20 - 2 * np.tanh((Z - c) / 1.5)
+
+
+@pytest.fixture(scope="module")
+def jumping():
+    """The step sits at 10 m, jumps to 20 m between 300 s and 360 s, back to 12 m by 900 s."""
+    return field_from_profiles([0, 300, 360, 900], Z, [_step(10), _step(10), _step(20), _step(12)])
+
+
+def test_oracle_is_compiled_and_equals_its_python_step(jumping):
+    o = OracleTracker(jumping)
+    assert type(o) in KINDS and pack(o) is not None
+    r = assert_same_run(jumping, o, CFG, duration=900.0, start_depth=4.0)
+    assert r.metrics.t_first_lock_s == 0.0
+    # told the truth: its estimate is z*(t) itself
+    np.testing.assert_allclose(r.series["estimate"], r.series["z_true"], atol=1e-9)
+
+
+@settings(max_examples=8, deadline=None)
+@given(
+    speed=st.floats(0.05, 1.0),
+    delay=st.sampled_from([0.0, 5.0, 60.0]),
+    start=st.floats(1.0, 29.0),
+    sample_dt=st.sampled_from([0.01, 0.1, 0.25]),
+)
+def test_oracle_compiled_any_parameters(jumping, speed, delay, start, sample_dt):
+    o = OracleTracker(jumping, speed=speed, delay=delay, z_bottom=29.0)
+    assert_same_run(jumping, o, CFG, duration=700.0, start_depth=start, sample_dt=sample_dt,
+                    rng=3)  # fmt: skip
+
+
+def test_oracle_bounds_the_trackers_on_a_jumping_step(jumping):
+    c = compare_trackers(jumping, ["esc-newton", "esc-scan", "esc-rescan"], CFG, duration=900.0,
+                         start_depth=5.0)  # fmt: skip
+    oracle = track(jumping, OracleTracker(jumping), CFG, duration=900.0, start_depth=5.0)
+    best = max(r.metrics.fraction_within_1m or 0.0 for r in c.results.values())
+    f = oracle.metrics.fraction_within_1m
+    # measured: oracle 0.971 (the 10 s transit from 5 m at 0.5 m/s and the vehicle's lag
+    # behind the 10 m jump); the trackers 0.65 (esc-newton), 0.67 (esc-scan), 0.76 (esc-rescan)
+    assert f == pytest.approx(0.971, abs=0.01)
+    assert f > best
+    # the reference never moves faster than the speed: 0.5 m/s × 0.1 s per sample
+    zref = oracle.series["zref"].values
+    assert np.max(np.abs(np.diff(zref))) <= 0.5 * 0.1 + 1e-9
+
+
+def test_a_late_oracle_loses_the_jumps(jumping):
+    on = track(jumping, OracleTracker(jumping), CFG, duration=900.0, start_depth=10.0)
+    late = track(jumping, OracleTracker(jumping, delay=60.0), CFG, duration=900.0,
+                 start_depth=10.0)  # fmt: skip
+    assert late.metrics.tracker == "oracle+60s"
+    # 60 s late at each of the two moves (10 → 20 m, 20 → 12 m): measured 0.980 → 0.790
+    assert on.metrics.fraction_within_1m > 0.97
+    assert late.metrics.fraction_within_1m == pytest.approx(0.790, abs=0.02)
+
+
+def test_oracle_on_a_static_field_goes_to_the_peak():
+    o = OracleTracker(field_from_profiles([0.0], Z, [_step(15)]))
+    r = track("gaussian", o, CFG, duration=100.0, start_depth=5.0)
+    assert abs(float(r.series["z"].values[-1]) - 15.0) < 0.05
+
+
+def test_oracle_on_a_real_dive(shared_data):
+    from ctdkit.esc.recorded import recorded_config
+    from ctdkit.esc.replay import reachable_truth
+    from ctdkit.io import read
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        field = field_from_dataset(read(shared_data / "glider/p5420304.nc"), time_varying=True)
+    cfg = recorded_config(field, CFG)
+    field = reachable_truth(field, cfg)
+    o = OracleTracker(field, z_top=cfg.z_top, z_bottom=cfg.z_bottom)
+    r = assert_same_run(field, o, cfg, duration=1500.0, start_depth=float(field.z_true[0]) - 5)
+    # the docs' table: 0.999 over the whole dive; over its first 1500 s measured 0.993
+    assert r.metrics.fraction_within_1m > 0.98
+
+
+def test_oracle_errors():
+    with pytest.raises(TypeError, match="needs a ctdkit.esc.Field"):
+        OracleTracker("gaussian")
+    f = field_from_profiles([0.0], Z, [_step(15)])
+    with pytest.raises(ValueError, match="delay"):
+        OracleTracker(f, delay=-1.0)
+    with pytest.raises(ValueError, match="speed"):
+        OracleTracker(f, speed=0.0)
+    with pytest.raises(RuntimeError, match="call reset"):
+        OracleTracker(f).step(0.0, 1.0, 0.0)
+    months = field_from_profiles([0.0, 90 * 86400.0], Z, [_step(10), _step(15)])
+    months = type(months)(**{**months.__dict__, "recorded": True})
+    with pytest.raises(ValueError, match="scaled_field"):  # track() would replay it faster
+        OracleTracker(months)
+    assert math.isnan(OracleTracker(f).estimate)

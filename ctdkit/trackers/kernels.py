@@ -1,7 +1,8 @@
 r"""The built-in trackers compiled into the closed loop: state vector, named slots, one loop.
 
 :func:`ctdkit.trackers.track` runs a built-in tracker (``esc-newton``,
-``esc-scan``, ``esc-profile``, ``esc-rescan``, ``threshold``, ``peak``, ``band``) through
+``esc-scan``, ``esc-profile``, ``esc-rescan``, ``threshold``, ``peak``, ``band``,
+and the benchmark bound :class:`~ctdkit.trackers.oracle.OracleTracker`) through
 :func:`run_tracker`: the tracker's step logic, the reference ramp between two
 samples and the compiled plant (:func:`ctdkit.esc.plant.simulate`) in one
 compiled loop, which never returns to Python between samples.
@@ -10,8 +11,9 @@ The tracker is a parameter vector (:func:`pack`, slots of :class:`TP`), a
 state vector (slots of :class:`TS`) and a bin table (rows :data:`SUM0`,
 :data:`CNT0` for the yo-yo's current leg and :data:`SUM1`, :data:`CNT1` for
 the full profile, one column per depth bin ``[k·bin_size, (k+1)·bin_size)``
-from ``k = p[KMIN]``).  Each function here is the compiled twin of one method
-of the Python classes (:class:`~ctdkit.trackers.base.Ramp`,
+from ``k = p[KMIN]``; the oracle's table holds its truth instead: times, depths).
+Each function here is the compiled twin of one method of the Python classes
+(:class:`~ctdkit.trackers.base.Ramp`,
 :class:`~ctdkit.trackers.base.LegBins`, :class:`~ctdkit.trackers.base.BinnedLeg`,
 :class:`~ctdkit.trackers.base.FullProfile`,
 :class:`~ctdkit.trackers.newton.NewtonESC`, ...; :func:`rescan_step` wraps
@@ -38,6 +40,7 @@ from ctdkit._typing import FloatArray
 from ctdkit.esc.plant import Y_NEXT, simulate
 from ctdkit.trackers.base import Tracker
 from ctdkit.trackers.newton import NewtonESC, ProfiledNewtonESC
+from ctdkit.trackers.oracle import OracleTracker
 from ctdkit.trackers.rescan import RescanESC
 from ctdkit.trackers.yoyo import (
     AverageGradientBandTracker,
@@ -48,7 +51,7 @@ from ctdkit.trackers.yoyo import (
 __all__ = ["KINDS", "TP", "TS", "pack", "run_tracker", "tracker_reset", "tracker_step", "unpack"]
 
 # Kinds of tracker (slot KIND of the parameter vector).
-NEWTON, PROFILED, THRESHOLD, PEAK, BAND, RESCANNING = range(6)
+NEWTON, PROFILED, THRESHOLD, PEAK, BAND, RESCANNING, ORACLE = range(7)
 
 # Named slots of the parameter vector.
 KIND, TOP, BOT, SPEED, TOL, BIN, KMIN, NBINS = range(8)
@@ -56,7 +59,9 @@ OMEGA_N, A2_N, KNEWTON, VMAX, TRUST, MEMORY, WARMUP, FLAT = range(8, 16)
 SRANGE, RESCAN, GREF, THRTC, THRBOT, THRTOP, ZSPAN = range(16, 23)
 FRACTION, EXTENSION, GMIN, REPROFILE, MINBAND = range(23, 28)  # FRACTION: also esc-rescan's
 RRANGE, WMEMORY, SETTLE, EVERY = range(28, 32)
-TPSIZE = 32
+DELAY = 32  # the oracle's information delay [s]
+BACKOFF = 33  # esc-rescan: growth of the timer after a re-scan that found the same peak
+TPSIZE = 34
 
 # Named slots of the state vector.
 EST, MODE, RT, RZREF, RTARGET, CUR0, CUR1 = range(7)
@@ -64,8 +69,8 @@ PFDONE, PFREC, PFFIRST, PFLAST = range(7, 11)
 NEST, NORIGIN, NT0, NT, NSWEEP, NMODE, NC0, NC1, NC2, NLO, NHI = range(11, 22)
 NSUM = 22  # 8 exponentially weighted sums follow: Σw, Σu, Σu², Σu³, Σu⁴, Σy, Σuy, Σu²y
 TNEWTON, GCUR, DOWN, DETECTED, EXIT, YTOP, YBOT, MEAN, TPROFILE, OVERFLOW = range(30, 40)
-SCANR, WMEAN, WBEST, THAND, TLAST, RESCANS = range(40, 46)
-TSSIZE = 46
+SCANR, WMEAN, WBEST, THAND, TLAST, RESCANS, INTERVAL, BEFORE = range(40, 48)
+TSSIZE = 48
 
 # Rows of the bin table: sums and counts of the yo-yo leg (0) and of the full profile (1).
 SUM0, CNT0, SUM1, CNT1 = range(4)
@@ -86,6 +91,7 @@ KINDS: dict[type, int] = {
     PeakGradientTracker: PEAK,
     AverageGradientBandTracker: BAND,
     RescanESC: RESCANNING,
+    OracleTracker: ORACLE,
 }
 
 
@@ -114,6 +120,7 @@ class TP:
     )
     FRACTION, EXTENSION, G_MIN, REPROFILE, MIN_BAND = FRACTION, EXTENSION, GMIN, REPROFILE, MINBAND
     RESCAN_RANGE, WATCH_MEMORY, SETTLE, EVERY = RRANGE, WMEMORY, SETTLE, EVERY
+    DELAY, BACKOFF = DELAY, BACKOFF
     SIZE = TPSIZE
 
 
@@ -134,13 +141,15 @@ class TS:
     C0, C1, C2, LO, HI, SUMS = NC0, NC1, NC2, NLO, NHI, NSUM
     T_NEWTON, G, DOWN, DETECTED, EXIT, TOP, BOTTOM = TNEWTON, GCUR, DOWN, DETECTED, EXIT, YTOP, YBOT
     MEAN, T_PROFILE, OVERFLOW = MEAN, TPROFILE, OVERFLOW
-    SEARCH_RANGE, WATCH_MEAN, WATCH_BEST, T_HAND, T_LAST, RESCANS = (
+    SEARCH_RANGE, WATCH_MEAN, WATCH_BEST, T_HAND, T_LAST, RESCANS, INTERVAL, BEFORE = (
         SCANR,
         WMEAN,
         WBEST,
         THAND,
         TLAST,
         RESCANS,
+        INTERVAL,
+        BEFORE,
     )
     SIZE = TSSIZE
 
@@ -183,6 +192,10 @@ def pack(tracker: Tracker, margin: float = 10.0) -> FloatArray | None:
             newton.warmup,
             newton.flat_gradient,
         )
+    if kind == ORACLE:
+        o: OracleTracker = tracker  # type: ignore[assignment]
+        p[SPEED], p[DELAY], p[NBINS] = o.ramp.speed, o.delay, o.times.size
+        return p
     if kind != NEWTON:
         t: ProfiledNewtonESC | GradientThresholdTracker = tracker  # type: ignore[assignment]
         p[SPEED], p[TOL], p[BIN] = t.ramp.speed, t.tolerance, t.profile.bins.bin_size
@@ -193,12 +206,13 @@ def pack(tracker: Tracker, margin: float = 10.0) -> FloatArray | None:
         p[SRANGE], p[RESCAN] = _nan(tracker.search_range), _nan(tracker.rescan)
     if kind == RESCANNING:
         r: RescanESC = outer  # type: ignore[assignment]
-        p[RRANGE], p[FRACTION], p[WMEMORY], p[SETTLE], p[EVERY] = (
+        p[RRANGE], p[FRACTION], p[WMEMORY], p[SETTLE], p[EVERY], p[BACKOFF] = (
             _nan(r.again.search_range),
             r.fraction,
             r.memory,
             r.settle,
             _nan(r.every),
+            r.backoff,
         )
     elif kind == THRESHOLD:
         p[GREF], p[THRTC], p[THRBOT], p[THRTOP], p[ZSPAN] = (
@@ -220,8 +234,14 @@ def pack(tracker: Tracker, margin: float = 10.0) -> FloatArray | None:
     return p
 
 
-def new_state(p: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Empty state vector and bin table for the parameters ``p``."""
+def new_state(p: FloatArray, tracker: Tracker | None = None) -> tuple[FloatArray, FloatArray]:
+    """Empty state vector and bin table for the parameters ``p``.
+
+    The oracle's "bin table" is its truth table (rows: times [s], depths [m]; ``tracker``).
+    """
+    if int(p[KIND]) == ORACLE:
+        o: OracleTracker = tracker  # type: ignore[assignment]
+        return np.zeros(TSSIZE), np.ascontiguousarray(np.vstack([o.times, o.z_true]))
     nb = 0 if math.isnan(p[NBINS]) else int(p[NBINS])
     return np.zeros(TSSIZE), np.zeros((4, nb))
 
@@ -233,6 +253,8 @@ def unpack(tracker: Tracker, p: FloatArray, s: FloatArray) -> None:
     """
     kind = int(p[KIND])
     tracker.estimate = float(s[EST])
+    if kind == ORACLE:
+        return
     tracker.mode = NEWTON_MODE_NAMES[int(s[NMODE])] if kind == NEWTON else MODE_NAMES[int(s[MODE])]
     if kind == NEWTON:
         tracker.coefficients = (float(s[NC0]), float(s[NC1]), float(s[NC2]))  # type: ignore[attr-defined]
@@ -647,6 +669,8 @@ def rescan_reset(s, p, bins, t, z):  # noqa: ANN001, ANN201
     profiled_scan(s, p, bins, t, z, z)
     s[EST] = math.nan
     s[RESCANS] = 0.0
+    s[INTERVAL] = math.inf if math.isnan(p[EVERY]) else p[EVERY]
+    s[BEFORE] = math.nan
     rescan_watch(s, t)
 
 
@@ -661,6 +685,9 @@ def rescan_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
         return ref
     if not math.isfinite(s[THAND]):  # hand-over at this step
         s[THAND] = t
+        if math.isfinite(s[BEFORE]) and not math.isnan(p[EVERY]):
+            moved = abs(s[EST] - s[BEFORE]) > 1.0
+            s[INTERVAL] = p[EVERY] if moved else s[INTERVAL] * p[BACKOFF]
     dt = t - s[TLAST]
     s[TLAST] = t
     if not math.isfinite(s[WMEAN]):
@@ -670,13 +697,40 @@ def rescan_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
     if t - s[THAND] >= p[SETTLE]:
         s[WBEST] = pmax(s[WBEST], s[WMEAN])
     faded = s[WBEST] > 0 and s[WMEAN] < p[FRACTION] * s[WBEST]
-    due = not math.isnan(p[EVERY]) and t - s[THAND] >= p[EVERY]
+    due = t - s[THAND] >= s[INTERVAL]
     if faded or due:
+        s[BEFORE] = s[EST]
         s[SCANR] = p[RRANGE]  # the later traverses: RescanESC.again
         profiled_scan(s, p, bins, t, z, z)  # a new traverse from where the vehicle is
         s[RESCANS] += 1.0
         rescan_watch(s, t)
     return ref
+
+
+# -- OracleTracker ---------------------------------------------------------------------
+
+
+@jit
+def interp1(x, xp, fp):  # noqa: ANN001, ANN201
+    """``numpy.interp(x, xp, fp)`` for one ``x`` (the same formula, the same rounding)."""
+    n = xp.shape[0]
+    if n == 1 or x <= xp[0]:
+        return fp[0]
+    if x >= xp[n - 1]:
+        return fp[n - 1]
+    j = np.searchsorted(xp, x, side="right") - 1
+    if x == xp[j]:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    return slope * (x - xp[j]) + fp[j]
+
+
+@jit
+def oracle_step(s, p, truth, t):  # noqa: ANN001, ANN201
+    """:meth:`OracleTracker.step`: ramp towards the truth z*(t − delay) (rows of ``truth``)."""
+    s[EST] = interp1(pmax(t - p[DELAY], 0.0), truth[0], truth[1])
+    ramp_go(s, p, s[EST])
+    return ramp_advance(s, p, t)
 
 
 # -- the yo-yo trackers ----------------------------------------------------------------
@@ -825,6 +879,9 @@ def tracker_reset(s, p, bins, t, z):  # noqa: ANN001, ANN201
     if kind == NEWTON:
         newton_reset(s, p, t, z)
         s[EST] = s[NEST]
+    elif kind == ORACLE:
+        ramp_reset(s, p, t, z)
+        s[EST] = math.nan
     elif kind == PROFILED or kind == RESCANNING:
         s[SCANR] = p[SRANGE]
         rescan_reset(s, p, bins, t, z)
@@ -851,6 +908,8 @@ def tracker_step(s, p, bins, t, z, y):  # noqa: ANN001, ANN201
         return profiled_step(s, p, bins, t, z, y)
     if kind == RESCANNING:
         return rescan_step(s, p, bins, t, z, y)
+    if kind == ORACLE:
+        return oracle_step(s, p, bins, t)
     return _yoyo_step(s, p, bins, kind, t, z, y)
 
 
