@@ -551,6 +551,7 @@ def _fit_block(
     iters = np.zeros(n, dtype=np.int64)
     peak_model = np.full(n, mdl.name, dtype=object)
     rmse_pk = np.full(n, np.nan)
+    refine = bool(peak_models) and mdl.name == "six-parameter" and loss == "linear"
     if go.size:
         held = np.zeros(go.size, dtype=bool)
         gg = g.take(go)
@@ -571,9 +572,15 @@ def _fit_block(
         else:
             lm = dict(loss=loss, f_scale=f_scale, max_iter=max_iter, ftol=ftol, xtol=xtol)
             args = (mdl, zfit[go], tfit[go], wfit[go], gg, zlo[go], zhi[go], lm, starts, restart)
-            free = nonlinear_fit(*args)
+            cands, settled = None, None
+            if refine:
+                # the peak models' window fits first: where one describes the cast, the
+                # six-parameter fit is not restarted nor held (SETTLED)
+                cands = peak_fits(*args[1:8], peak_models)
+                settled = settled_casts(cands, gg, *args[2:4])
+            free = nonlinear_fit(*args, settled=settled)
             if anchor is not None and mdl.peak_index is not None and loss == "linear":
-                val, se, rss, conv, it, held = hold_peak(*args, anchor, free)
+                val, se, rss, conv, it, held = hold_peak(*args, anchor, free, settled)
             else:
                 val, se, rss, conv, it = free
             sw = np.maximum(wfit[go].sum(-1), 1e-300)
@@ -585,7 +592,7 @@ def _fit_block(
         st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
         st = np.where((st == _OK) & held, _HELD, st)
         status[go] = st
-        if peak_models and mdl.name == "six-parameter" and loss == "linear":
+        if refine:
             ok = np.flatnonzero(succeeded(st))
             rmse_pk[go[ok]], peak_model[go[ok]] = refine_peak(
                 names,
@@ -601,6 +608,7 @@ def _fit_block(
                 se,
                 ok,
                 peak_models,
+                cands,
             )
             # a peak of another model's free fit is not held
             st[ok[peak_model[go[ok]] != mdl.name]] = _OK
@@ -687,7 +695,50 @@ def _peak_models(models) -> tuple[str, ...]:
     return tuple(models)
 
 
-def refine_peak(names, z, t, w, g, zlo, zhi, lm, rss, val, se, rows, models=PEAK_MODELS):
+#: Levels per scale ``h`` of the sigmoid (``scale / Guess.spacing``) from which a cast that the
+#: sigmoid's window fit describes to its noise (RMSE within :data:`MISFIT` noise levels) is
+#: *settled*: its six-parameter window fit keeps its first start (no restarts, no held refit,
+#: :func:`settled_casts`).  None: every cast gets them.
+SETTLED: float | None = 3.0
+
+
+def peak_fits(z, t, w, g, zlo, zhi, lm, models=PEAK_MODELS) -> list[tuple]:
+    """The window fits (one start, the data's guess ``g``) of ``models``: ``(name, v, e, r, c)``.
+
+    ``v``/``e``: values and standard errors (the model's :func:`param_names` columns),
+    ``r``: RSS, ``c``: converged, per cast (:func:`refine_peak` compares them).
+    """
+    out = []
+    for name in models:
+        sm = get_model(name)
+        v, e, r, c, _ = nonlinear_fit(sm, z, t, w, g, zlo, zhi, lm, ((1.0, 1.0),), None)
+        out.append((name, v, e, r, c))
+    return out
+
+
+def settled_casts(fits, g: Guess, t, w) -> np.ndarray | None:
+    """Casts that a peak model's window fit (:func:`peak_fits`) describes at its resolution.
+
+    The fit converged with its peak inside its thermocline, its RMSE is within
+    :data:`MISFIT` noise levels (:func:`~ctdkit.thermocline.solver.cast_noise`) and its
+    scale ``h`` spans at least :data:`SETTLED` level spacings.  Their peak is that model's
+    whenever its AIC beats the six-parameter fit's (:func:`refine_peak`), so the further
+    starts and the held refit of the six-parameter fit are not run for them.
+    """
+    if SETTLED is None or not fits:
+        return None
+    nw = np.maximum(w.sum(-1), 1e-300)
+    noise = (MISFIT * cast_noise(g, t, w)) ** 2 * nw
+    out = np.zeros(t.shape[0], dtype=bool)
+    for name, v, _, r, c in fits:
+        sm = get_model(name)
+        h = v[:, param_names(sm).index("scale")]
+        with np.errstate(invalid="ignore"):
+            out |= c & has_peak(sm, v) & (r <= noise) & (h >= SETTLED * g.spacing)
+    return out
+
+
+def refine_peak(names, z, t, w, g, zlo, zhi, lm, rss, val, se, rows, models=PEAK_MODELS, fits=None):
     r"""The peak of the best-supported window fit: the six-parameter model's or a sigmoid's.
 
     Each of ``models`` (:data:`PEAK_MODELS`) is fitted (one start, the data's guess ``g``) to the
@@ -700,7 +751,8 @@ def refine_peak(names, z, t, w, g, zlo, zhi, lm, rss, val, se, rows, models=PEAK
     model whose shape the cast has.  The least AIC wins, the six-parameter fit's less
     :data:`AIC_TIE` (kept unless another is clearly better).  ``val``/``se`` get its
     ``z_max_gradient`` and ``max_gradient`` (in place); returns the RMSE of its
-    window fit and its model's name per row.
+    window fit and its model's name per row.  ``fits``: the models' window fits of every
+    cast (:func:`peak_fits`), else fitted here.
     """
     i_m, i_g = names.index("z_max_gradient"), names.index("max_gradient")
     z, t, w, g, zlo, zhi = z[rows], t[rows], w[rows], g.take(rows), zlo[rows], zhi[rows]
@@ -712,11 +764,14 @@ def refine_peak(names, z, t, w, g, zlo, zhi, lm, rss, val, se, rows, models=PEAK
     with np.errstate(invalid="ignore"):
         near = np.maximum(np.abs(cand[0][2] - za), h)
         noise = (MISFIT * cast_noise(g, t, w)) ** 2 * nw
-    for name in models if rows.size else ():
+    if fits is None:
+        fits = peak_fits(z, t, w, g, zlo, zhi, lm, models) if rows.size else []
+    else:
+        fits = [(k, v[rows], e[rows], r[rows], c[rows]) for k, v, e, r, c in fits]
+    for name, v, e, r, c in fits:
         sm = get_model(name)
         sn = param_names(sm)
         j_m, j_g = sn.index("z_max_gradient"), sn.index("max_gradient")
-        v, e, r, c, _ = nonlinear_fit(sm, z, t, w, g, zlo, zhi, lm, ((1.0, 1.0),), None)
         cand.append((name, r, v[:, j_m], v[:, j_g], e[:, [j_m, j_g]]))
         with np.errstate(invalid="ignore"):
             ok.append(c & has_peak(sm, v) & ((np.abs(v[:, j_m] - za) <= near) | (r <= noise)))

@@ -409,8 +409,12 @@ def has_peak(model: ThermoclineModel, val: FloatArray) -> np.ndarray:
     return ok
 
 
-def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
-    """Refit the casts whose free fit is misfit-dominated with the peak held at ``g.z_anchor``."""
+def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free, settled=None):
+    """Refit the casts whose free fit is misfit-dominated with the peak held at ``g.z_anchor``.
+
+    ``settled``: casts not refitted (their peak comes from another model, see
+    :func:`nonlinear_fit`).
+    """
     val, se, rss, conv, it = free
     n = z.shape[0]
     held = np.zeros(n, dtype=bool)
@@ -422,7 +426,7 @@ def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
         ms = rss / np.maximum(w.sum(-1), 1e-300)
         misfit = ~(ms <= (MISFIT * cast_noise(g, t, w)) ** 2)
         away = ~(np.abs(zm - za) <= h)
-    idx = np.flatnonzero(misfit & away & np.isfinite(za))
+    idx = np.flatnonzero(misfit & away & np.isfinite(za) & ~_mask(settled, n))
     if not idx.size:
         return val, se, rss, conv, it, held
     sub = g.take(idx)
@@ -459,6 +463,32 @@ def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
     return val, se, rss, conv, it, held
 
 
+def _inverse(a: FloatArray) -> FloatArray:
+    """Inverses of a stack of matrices; if one is singular, by least squares (``pinv``).
+
+    A stack with a singular matrix (zero determinant: ``inv`` refuses the stack): the
+    inverse of each regular matrix that it reproduces to 1e-9 (``|a·inv - I|``), ``pinv``
+    for the others, so that a singular cast costs its own ``pinv``, not the whole stack's.
+    """
+    try:
+        return np.linalg.inv(a)
+    except np.linalg.LinAlgError:
+        pass
+    with np.errstate(invalid="ignore", over="ignore"):
+        det = np.linalg.det(a)
+    good = np.flatnonzero(np.isfinite(det) & (det != 0))
+    inv = np.empty_like(a)
+    pinv = np.ones(a.shape[0], dtype=bool)
+    if good.size:
+        inv[good] = np.linalg.inv(a[good])
+        with np.errstate(invalid="ignore", over="ignore"):
+            off = np.abs(np.matmul(a[good], inv[good]) - np.eye(a.shape[-1])).max(axis=(-2, -1))
+        pinv[good[off <= 1e-9]] = False
+    if pinv.any():
+        inv[pinv] = np.linalg.pinv(a[pinv])
+    return inv
+
+
 def _stderr_delta(
     model: ThermoclineModel, theta: FloatArray, cov: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
@@ -493,7 +523,11 @@ def width_pairs(starts) -> tuple[tuple[float, float], ...]:
 
 def cast_noise(g: Guess, t: FloatArray, w: FloatArray) -> FloatArray:
     """The noise of each whole cast, else (fewer than 3 levels) of its fit window."""
-    return np.where(np.isfinite(g.noise), g.noise, noise_level(t, w))
+    out = np.array(g.noise, dtype=np.float64)
+    few = np.flatnonzero(~np.isfinite(out))
+    if few.size:  # only these (the noise of every window: ~60 ms per 2000 casts and stage)
+        out[few] = noise_level(t[few], w[few])
+    return out
 
 
 def _start_thetas(model, g: Guess, factors) -> FloatArray:
@@ -550,10 +584,30 @@ def restart_cases(
     return bad
 
 
-def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None, shape=None):
+def _mask(settled, n: int) -> np.ndarray:
+    """``settled`` as a boolean mask of ``n`` casts (None: none)."""
+    return np.zeros(n, dtype=bool) if settled is None else np.asarray(settled, dtype=bool)
+
+
+def nonlinear_fit(
+    model,
+    z,
+    t,
+    w,
+    g,
+    zlo,
+    zhi,
+    opts,
+    starts,
+    restart,
+    peak=None,
+    shape=None,
+    settled=None,
+):
     """Multi-start Levenberg–Marquardt of the casts of a fit window; values, errors, RSS, status.
 
-    ``peak`` (low, high) holds the peak; ``shape`` is :func:`restart_cases`'.
+    ``peak`` (low, high) holds the peak; ``shape`` is :func:`restart_cases`'; ``settled``
+    (a mask) the casts that keep their first start's fit whatever ``restart`` says.
     """
     n = z.shape[0]
     lo, hi = model.bounds(zlo, zhi, g.spacing)
@@ -570,6 +624,7 @@ def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None,
         if restart is not None:
             again = np.flatnonzero(
                 restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak, shape)
+                & ~_mask(settled, n)
             )
         if again.size:
             k = len(starts) - 1
@@ -616,10 +671,6 @@ def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None,
     nn = (w > 0).sum(-1)
     dof = np.maximum(nn - theta.shape[1], 1)
     s2 = rss / dof
-    try:
-        inv = np.linalg.inv(a)
-    except np.linalg.LinAlgError:
-        inv = np.linalg.pinv(a)
-    cov = inv * s2[:, None, None]
+    cov = _inverse(a) * s2[:, None, None]
     val, se = _stderr_delta(model, theta, cov)
     return val, se, rss, conv, iters
