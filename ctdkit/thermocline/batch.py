@@ -328,7 +328,11 @@ def fit_arrays(
         than one bin from the binned gradient maximum
         (:func:`~ctdkit.thermocline.solver.restart_cases`): a smooth cast costs
         one start whether or not the model's shape is the cast's, a stepped or
-        spiky one gets every start.  ``None`` runs every start for every cast.
+        spiky one gets every start.  A six-parameter cast that a peak model's
+        window fit describes to its noise at :data:`SETTLED` levels or more per
+        scale keeps one start and is not held (:func:`settled_casts`: its peak is
+        that model's wherever its AIC is the better).  ``None`` runs every start
+        for every cast.
     anchor : float or None, default 0.1
         When the fit of a cast leaves residuals above twice its noise (the
         model does not describe it: a staircase, a curved layer) and its peak is
@@ -575,9 +579,10 @@ def _fit_block(
             cands, settled = None, None
             if refine:
                 # the peak models' window fits first: where one describes the cast, the
-                # six-parameter fit is not restarted nor held (SETTLED)
+                # six-parameter fit is not restarted nor held (SETTLED; restart=None: all are)
                 cands = peak_fits(*args[1:8], peak_models)
-                settled = settled_casts(cands, gg, *args[2:4])
+                if restart is not None:
+                    settled = settled_casts(cands, gg, *args[2:4])
             free = nonlinear_fit(*args, settled=settled)
             if anchor is not None and mdl.peak_index is not None and loss == "linear":
                 val, se, rss, conv, it, held = hold_peak(*args, anchor, free, settled)

@@ -620,12 +620,10 @@ def nonlinear_fit(
     if len(starts) > 1:
         # multi-start (one batch) for the casts whose first fit is bad (restart=None: every
         # cast; restart_cases)
-        again = np.arange(n)
+        again = ~_mask(settled, n)
         if restart is not None:
-            again = np.flatnonzero(
-                restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak, shape)
-                & ~_mask(settled, n)
-            )
+            again &= restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak, shape)
+        again = np.flatnonzero(again)
         if again.size:
             k = len(starts) - 1
             sub = g.take(again)
