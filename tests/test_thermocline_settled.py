@@ -14,7 +14,7 @@ from ctdkit.analytic import SigmoidProfile
 from ctdkit.thermocline import fit_arrays
 from ctdkit.thermocline.guess import guess_sorted
 from ctdkit.thermocline.models import get_model
-from ctdkit.thermocline.solver import nonlinear_fit, width_pairs
+from ctdkit.thermocline.solver import cast_noise, nonlinear_fit, restart_cases
 
 
 def _tanh_casts(n, seed):
@@ -42,7 +42,7 @@ def test_settled_casts_skip_the_restarts_and_keep_every_peak(monkeypatch, seed):
     # peak models, the column stage's parameters within 0.02 m (measured 0.014 m, z_bottom)
     z, t = _tanh_casts(60, seed)
     fast = fit_arrays(z, t)
-    monkeypatch.setattr(batch, "SETTLED", None)
+    monkeypatch.setattr(batch, "SETTLE", False)
     full = fit_arrays(z, t)
     i = fast.names.index("z_max_gradient")
     assert fast.success.all() and (fast.peak_model == "tanh").all()
@@ -74,35 +74,82 @@ def test_casts_of_the_six_parameter_model_are_not_settled(monkeypatch):
     t = six.temperature(np.broadcast_to(z, (n, z.size)), **six._kw(pub))
     t = t + rng.normal(0.0, 0.01, t.shape)
     fast = fit_arrays(z, t)
-    monkeypatch.setattr(batch, "SETTLED", None)
+    monkeypatch.setattr(batch, "SETTLE", False)
     full = fit_arrays(z, t)
     np.testing.assert_array_equal(fast.values, full.values)
     np.testing.assert_array_equal(fast.n_iter, full.n_iter)
 
 
 def test_coarse_glider_legs_keep_their_restarts(shared_data, monkeypatch):
-    # voto_nrt legs 24 and 33 (3-3.5 m level spacing): the sigmoid fits them to their noise,
-    # but with a scale of 1.6 and 0.4 level spacings (measured) its peak is not resolved.
-    # SETTLED (3 spacings) leaves them their restarts: the fit of every start, bit for bit;
-    # without the resolution clause (0) the sigmoid's peak replaces the binned-maximum one
-    # (34.1 -> 38.9 m and 36.8 -> 37.3 m; bench_real_casts: voto_nrt within 1 m 15 -> 14)
+    # voto_nrt legs 1, 24, 27, 33, 34 (3-4 m level spacing): the sigmoid fits them to their
+    # noise, but its peak is not resolved (scale 0.25-1.6 level spacings) and the first
+    # six-parameter start misses them by more than the noise and the shape's misfit: they
+    # keep their restarts (the fit of every start, bit for bit).  A rule that skipped every
+    # restart of a settled cast moved the peaks of legs 24 and 33 (34.1 -> 38.9 m,
+    # 36.8 -> 37.3 m; bench_real_casts: voto_nrt within 1 m 15 -> 14)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         ds = ctdkit.read(shared_data / "glider" / "voto_nrt.nc")
     ds = ds.isel(sample=np.flatnonzero(np.isfinite(ds["depth"].values)))
     legs = ctdkit.split_legs(ds, min_span=5.0)
-    casts = [legs.isel(sample=np.flatnonzero(legs["leg"].values == k)) for k in (24, 33)]
+    casts = [legs.isel(sample=np.flatnonzero(legs["leg"].values == k)) for k in (1, 24, 27, 33, 34)]
 
-    def peaks(settled):
-        monkeypatch.setattr(batch, "SETTLED", settled)
-        fits = [fit_thermocline(c) for c in casts]
-        return np.array([[float(v) for v in f.params.values()] for f in fits])
+    def params(settle):
+        monkeypatch.setattr(batch, "SETTLE", settle)
+        return np.array([[float(v) for v in fit_thermocline(c).params.values()] for c in casts])
 
-    default, full, unresolved = peaks(3.0), peaks(None), peaks(0.0)
+    default, full = params(True), params(False)
     i = list(fit_thermocline(casts[0]).params).index("z_max_gradient")
     assert np.isfinite(default[:, i]).all()
     np.testing.assert_array_equal(default, full)
-    assert (np.abs(unresolved[:, i] - full[:, i]) > 0.4).all()
+
+
+def test_a_rising_sigmoid_does_not_settle_a_weak_thermocline(monkeypatch):
+    # a weak, wide six-parameter thermocline (0.05 °C/m over 62-102 m, σ = 0.01 °C; cast 2947
+    # of the benchmark's model-generated set): the tanh window fit reaches the noise with
+    # the step reversed (delta_t < 0, on a steep deep layer), 4.2 m from the true peak; such
+    # a fit does not settle the cast (delta_t > 0 required): every restart, the peak of
+    # every start
+    six = get_model("six-parameter")
+    pub = np.array([[16.342, 9.125e-04, 0.05229, 0.019349, 62.351, 74.818, 101.672]])
+    z, n = np.arange(200.0), 20
+    t = six.temperature(np.broadcast_to(z, (n, z.size)), **six._kw(np.repeat(pub, n, 0)))
+    t = t + np.random.default_rng(0).normal(0.0, 0.01, t.shape)
+    seen = {}
+
+    def spy(fits, g, tt, w):
+        _, v, _, r, _ = fits[0]
+        seen["rising"] = (v[:, 3] < 0) & (r <= (2 * cast_noise(g, tt, w)) ** 2 * w.sum(-1))
+        seen["settled"] = settled(fits, g, tt, w)
+        return seen["settled"]
+
+    settled = batch.settled_casts
+    monkeypatch.setattr(batch, "settled_casts", spy)
+    fit = fit_arrays(z, t)
+    assert seen["rising"].mean() > 0.8 and not seen["settled"].any()
+    monkeypatch.setattr(batch, "SETTLE", False)
+    np.testing.assert_array_equal(fit.values, fit_arrays(z, t).values)
+
+
+def test_settled_casts_are_restarted_for_their_rmse_only():
+    # the restart rule of a settled cast: its RMSE beyond the noise and the shape's misfit
+    # (restart_cases with shape=True and a held peak: the column stage's rule), not its
+    # peak's distance from the binned maximum
+    z, t = _tanh_casts(40, 3)
+    six = get_model("six-parameter")
+    zz = np.broadcast_to(z, t.shape)
+    g = guess_sorted(zz, t, np.full(t.shape[0], z.size))
+    lo, hi = np.zeros(t.shape[0]), np.full(t.shape[0], 199.0)
+    lm = dict(loss="linear", f_scale=0.05, max_iter=300, ftol=1e-8, xtol=1e-8)
+    w = np.ones_like(t)
+    val, _, rss, _, _ = nonlinear_fit(six, zz, t, w, g, lo, hi, lm, ((1.0, 1.0),), None)
+    theta = six.from_public(val[:, : len(six.params)])
+    args = (six, g, t, w, rss, theta, lo, hi, 2.0)
+    free = restart_cases(*args)
+    settled = restart_cases(*args, settled=np.ones(t.shape[0], bool))
+    rmse_only = restart_cases(*args, peak=(lo, hi), shape=True)
+    np.testing.assert_array_equal(settled, rmse_only)
+    assert (free >= settled).all() and free.sum() > settled.sum()
 
 
 def test_covariance_of_a_stack_with_a_singular_matrix():
@@ -121,22 +168,3 @@ def test_covariance_of_a_stack_with_a_singular_matrix():
     regular = np.setdiff1d(np.arange(50), [7, 31])
     np.testing.assert_array_equal(got[regular], np.linalg.inv(a[regular]))
     np.testing.assert_array_equal(_inverse(a[regular]), np.linalg.inv(a[regular]))
-
-
-def test_one_start_fit_is_the_first_start_of_the_batch():
-    # peak_fits fits one start per model; a settled cast's six-parameter fit is the first
-    # start of nonlinear_fit: both are nonlinear_fit with settled casts left alone
-    z, t = _tanh_casts(6, 2)
-    six = get_model("six-parameter")
-    g = guess_sorted(np.broadcast_to(z, t.shape), t, np.full(6, z.size))
-    lo, hi = np.zeros(6), np.full(6, 199.0)
-    lm = dict(loss="linear", f_scale=0.05, max_iter=300, ftol=1e-8, xtol=1e-8)
-    w = np.ones_like(t)
-    zz = np.broadcast_to(z, t.shape)
-    starts = width_pairs((1.0, 0.5, 2.0))
-    one = nonlinear_fit(six, zz, t, w, g, lo, hi, lm, starts[:1], None)
-    kept = nonlinear_fit(six, zz, t, w, g, lo, hi, lm, starts, None, settled=np.ones(6, bool))
-    for a, b in zip(one, kept, strict=True):
-        np.testing.assert_array_equal(a, b)
-    every = nonlinear_fit(six, zz, t, w, g, lo, hi, lm, starts, None)
-    assert (every[4] > one[4]).all()

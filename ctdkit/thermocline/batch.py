@@ -329,10 +329,10 @@ def fit_arrays(
         (:func:`~ctdkit.thermocline.solver.restart_cases`): a smooth cast costs
         one start whether or not the model's shape is the cast's, a stepped or
         spiky one gets every start.  A six-parameter cast that a peak model's
-        window fit describes to its noise at :data:`SETTLED` levels or more per
-        scale keeps one start and is not held (:func:`settled_casts`: its peak is
-        that model's wherever its AIC is the better).  ``None`` runs every start
-        for every cast.
+        window fit describes to its noise is restarted only for its RMSE, not for
+        its peak's distance from the binned maximum, and is not held
+        (:func:`settled_casts`: its peak is that model's wherever its AIC is the
+        better).  ``None`` runs every start for every cast.
     anchor : float or None, default 0.1
         When the fit of a cast leaves residuals above twice its noise (the
         model does not describe it: a staircase, a curved layer) and its peak is
@@ -579,7 +579,8 @@ def _fit_block(
             cands, settled = None, None
             if refine:
                 # the peak models' window fits first: where one describes the cast, the
-                # six-parameter fit is not restarted nor held (SETTLED; restart=None: all are)
+                # six-parameter fit is not restarted for its peak's distance nor held
+                # (SETTLE; restart=None: every cast gets every start)
                 cands = peak_fits(*args[1:8], peak_models)
                 if restart is not None:
                     settled = settled_casts(cands, gg, *args[2:4])
@@ -700,11 +701,10 @@ def _peak_models(models) -> tuple[str, ...]:
     return tuple(models)
 
 
-#: Levels per scale ``h`` of the sigmoid (``scale / Guess.spacing``) from which a cast that the
-#: sigmoid's window fit describes to its noise (RMSE within :data:`MISFIT` noise levels) is
-#: *settled*: its six-parameter window fit keeps its first start (no restarts, no held refit,
-#: :func:`settled_casts`).  None: every cast gets them.
-SETTLED: float | None = 3.0
+#: Settle the casts that a peak model's window fit describes to their noise
+#: (:func:`settled_casts`): their six-parameter fit is restarted only for its RMSE, not for
+#: its peak's distance from the binned maximum, and not held.  False: no cast is settled.
+SETTLE = True
 
 
 def peak_fits(z, t, w, g, zlo, zhi, lm, models=PEAK_MODELS) -> list[tuple]:
@@ -722,24 +722,27 @@ def peak_fits(z, t, w, g, zlo, zhi, lm, models=PEAK_MODELS) -> list[tuple]:
 
 
 def settled_casts(fits, g: Guess, t, w) -> np.ndarray | None:
-    """Casts that a peak model's window fit (:func:`peak_fits`) describes at its resolution.
+    """Casts that a peak model's window fit (:func:`peak_fits`) describes to their noise.
 
-    The fit converged with its peak inside its thermocline, its RMSE is within
-    :data:`MISFIT` noise levels (:func:`~ctdkit.thermocline.solver.cast_noise`) and its
-    scale ``h`` spans at least :data:`SETTLED` level spacings.  Their peak is that model's
-    whenever its AIC beats the six-parameter fit's (:func:`refine_peak`), so the further
-    starts and the held refit of the six-parameter fit are not run for them.
+    The fit converged with its peak inside its thermocline and a temperature drop across
+    it (``delta_t > 0``: a weak six-parameter thermocline can be fitted to its noise by a
+    rising sigmoid on a steep deep layer), and its RMSE is within :data:`MISFIT` noise
+    levels (:func:`~ctdkit.thermocline.solver.cast_noise`).  Their peak is that model's
+    whenever its AIC beats the six-parameter fit's (:func:`refine_peak`), so the
+    six-parameter fit's further starts do not run for its peak's distance from the binned
+    maximum (only for an RMSE beyond the noise and the shape's misfit,
+    :func:`~ctdkit.thermocline.solver.restart_cases`) and its held refit not at all.
     """
-    if SETTLED is None or not fits:
+    if not SETTLE or not fits:
         return None
     nw = np.maximum(w.sum(-1), 1e-300)
     noise = (MISFIT * cast_noise(g, t, w)) ** 2 * nw
     out = np.zeros(t.shape[0], dtype=bool)
     for name, v, _, r, c in fits:
         sm = get_model(name)
-        h = v[:, param_names(sm).index("scale")]
         with np.errstate(invalid="ignore"):
-            out |= c & has_peak(sm, v) & (r <= noise) & (h >= SETTLED * g.spacing)
+            drop = v[:, param_names(sm).index("delta_t")] > 0
+            out |= c & has_peak(sm, v) & drop & (r <= noise)
     return out
 
 

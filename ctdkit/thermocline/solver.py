@@ -413,7 +413,7 @@ def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free, 
     """Refit the casts whose free fit is misfit-dominated with the peak held at ``g.z_anchor``.
 
     ``settled``: casts not refitted (their peak comes from another model, see
-    :func:`nonlinear_fit`).
+    :func:`restart_cases`).
     """
     val, se, rss, conv, it = free
     n = z.shape[0]
@@ -551,7 +551,7 @@ def _start_thetas(model, g: Guess, factors) -> FloatArray:
 
 
 def restart_cases(
-    model, g, t, w, cost, theta, zlo, zhi, restart, peak=None, shape=None
+    model, g, t, w, cost, theta, zlo, zhi, restart, peak=None, shape=None, settled=None
 ) -> np.ndarray:
     r"""Casts whose first fit is bad enough to run the further starts (a boolean mask).
 
@@ -564,7 +564,9 @@ def restart_cases(
       the noise plus the misfit of the model's shape (:data:`SHAPE` of the drop ΔT across
       the thermocline, ``Guess.delta_t``), added in quadrature;
     * the fitted peak lies more than :data:`HOLD` bins from the binned gradient maximum
-      (``Guess.z_anchor``): the casts :func:`hold_peak` would otherwise hold.
+      (``Guess.z_anchor``): the casts :func:`hold_peak` would otherwise hold; not for the
+      casts ``settled`` (a mask), whose peak another model gives
+      (:func:`~ctdkit.thermocline.batch.settled_casts`).
 
     A smooth thermocline of another shape than the model's (misfit ≈ 1.3 % of ΔT, peak by
     the binned maximum) keeps its first optimum; a staircase's other step, a wrong width
@@ -579,7 +581,8 @@ def restart_cases(
             if peak is None and model.peak_index is not None:
                 zk = theta[:, model.peak_index]
                 h = HOLD * np.maximum(g.spacing, 1.0)
-                far |= ~(np.abs(zk - np.clip(g.z_anchor, zlo, zhi)) <= h)
+                away = ~(np.abs(zk - np.clip(g.z_anchor, zlo, zhi)) <= h)
+                far |= away & ~_mask(settled, zk.size)
             bad &= far
     return bad
 
@@ -606,8 +609,7 @@ def nonlinear_fit(
 ):
     """Multi-start Levenberg–Marquardt of the casts of a fit window; values, errors, RSS, status.
 
-    ``peak`` (low, high) holds the peak; ``shape`` is :func:`restart_cases`'; ``settled``
-    (a mask) the casts that keep their first start's fit whatever ``restart`` says.
+    ``peak`` (low, high) holds the peak; ``shape`` and ``settled`` are :func:`restart_cases`'.
     """
     n = z.shape[0]
     lo, hi = model.bounds(zlo, zhi, g.spacing)
@@ -620,10 +622,11 @@ def nonlinear_fit(
     if len(starts) > 1:
         # multi-start (one batch) for the casts whose first fit is bad (restart=None: every
         # cast; restart_cases)
-        again = ~_mask(settled, n)
+        again = np.arange(n)
         if restart is not None:
-            again &= restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak, shape)
-        again = np.flatnonzero(again)
+            again = np.flatnonzero(
+                restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak, shape, settled)
+            )
         if again.size:
             k = len(starts) - 1
             sub = g.take(again)
