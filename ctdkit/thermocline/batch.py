@@ -41,6 +41,7 @@ __all__ = [
     "AIC_TIE",
     "PEAK_MODELS",
     "PEAK_STAGE",
+    "SETTLE",
     "STATUS_MESSAGES",
     "SUCCESS_CODES",
     "BatchFit",
@@ -49,7 +50,9 @@ __all__ = [
     "gather_window",
     "min_levels",
     "n_params",
+    "peak_fits",
     "refine_peak",
+    "settled_casts",
     "status_messages",
     "succeeded",
 ]
@@ -712,6 +715,21 @@ def peak_fits(z, t, w, g, zlo, zhi, lm, models=PEAK_MODELS) -> list[tuple]:
 
     ``v``/``e``: values and standard errors (the model's :func:`param_names` columns),
     ``r``: RSS, ``c``: converged, per cast (:func:`refine_peak` compares them).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ctdkit.analytic import SigmoidProfile
+    >>> from ctdkit.thermocline.guess import guess_sorted
+    >>> z = np.broadcast_to(np.arange(100.0), (1, 100))
+    >>> prof = SigmoidProfile(kind="tanh", z0=40.0, h=4.0, t0=20.0, delta_t=5.0, g_deep=0.01)
+    >>> t = prof.temperature(z) + np.random.default_rng(0).normal(0.0, 0.01, z.shape)
+    >>> g, w = guess_sorted(z, t, np.array([100])), np.ones_like(t)
+    >>> lm = dict(loss="linear", f_scale=0.05, max_iter=300, ftol=1e-8, xtol=1e-8)
+    >>> fits = peak_fits(z, t, w, g, np.zeros(1), np.full(1, 99.0), lm)
+    >>> name, v, e, r, c = fits[0]
+    >>> name, round(float(v[0, 4]), 1), settled_casts(fits, g, t, w).tolist()
+    ('tanh', 40.0, [True])
     """
     out = []
     for name in models:
