@@ -42,6 +42,7 @@ __all__ = [
     "AIC_TIE",
     "PEAK_MODELS",
     "PEAK_STAGE",
+    "SETTLE",
     "STATUS_MESSAGES",
     "SUCCESS_CODES",
     "BatchFit",
@@ -51,7 +52,9 @@ __all__ = [
     "cold_surface",
     "min_levels",
     "n_params",
+    "peak_fits",
     "refine_peak",
+    "settled_casts",
     "status_messages",
     "succeeded",
 ]
@@ -343,7 +346,11 @@ def fit_arrays(
         than one bin from the binned gradient maximum
         (:func:`~ctdkit.thermocline.solver.restart_cases`): a smooth cast costs
         one start whether or not the model's shape is the cast's, a stepped or
-        spiky one gets every start.  ``None`` runs every start for every cast.
+        spiky one gets every start.  A six-parameter cast that a peak model's
+        window fit describes to its noise is restarted only for its RMSE, not for
+        its peak's distance from the binned maximum, and is not held
+        (:func:`settled_casts`: its peak is that model's wherever its AIC is the
+        better).  ``None`` runs every start for every cast.
     anchor : float or None, default 0.1
         When the fit of a cast leaves residuals above twice its noise (the
         model does not describe it: a staircase, a curved layer) and its peak is
@@ -566,6 +573,7 @@ def _fit_block(
     iters = np.zeros(n, dtype=np.int64)
     peak_model = np.full(n, mdl.name, dtype=object)
     rmse_pk = np.full(n, np.nan)
+    refine = bool(peak_models) and mdl.name == "six-parameter" and loss == "linear"
     if go.size:
         held = np.zeros(go.size, dtype=bool)
         gg = g.take(go)
@@ -586,9 +594,17 @@ def _fit_block(
         else:
             lm = dict(loss=loss, f_scale=f_scale, max_iter=max_iter, ftol=ftol, xtol=xtol)
             args = (mdl, zfit[go], tfit[go], wfit[go], gg, zlo[go], zhi[go], lm, starts, restart)
-            free = nonlinear_fit(*args)
+            cands, settled = None, None
+            if refine:
+                # the peak models' window fits first: where one describes the cast, the
+                # six-parameter fit is not restarted for its peak's distance nor held
+                # (SETTLE; restart=None: every cast gets every start)
+                cands = peak_fits(*args[1:8], peak_models)
+                if restart is not None:
+                    settled = settled_casts(cands, gg, *args[2:4])
+            free = nonlinear_fit(*args, settled=settled)
             if anchor is not None and mdl.peak_index is not None and loss == "linear":
-                val, se, rss, conv, it, held = hold_peak(*args, anchor, free)
+                val, se, rss, conv, it, held = hold_peak(*args, anchor, free, settled)
             else:
                 val, se, rss, conv, it = free
             sw = np.maximum(wfit[go].sum(-1), 1e-300)
@@ -600,7 +616,7 @@ def _fit_block(
         st = np.where((st == _OK) & ~has_peak(mdl, val), _NOPEAK, st)
         st = np.where((st == _OK) & held, _HELD, st)
         status[go] = st
-        if peak_models and mdl.name == "six-parameter" and loss == "linear":
+        if refine:
             ok = np.flatnonzero(succeeded(st))
             rmse_pk[go[ok]], peak_model[go[ok]] = refine_peak(
                 names,
@@ -616,6 +632,7 @@ def _fit_block(
                 se,
                 ok,
                 peak_models,
+                cands,
             )
             # a peak of another model's free fit is not held
             st[ok[peak_model[go[ok]] != mdl.name]] = _OK
@@ -703,7 +720,67 @@ def _peak_models(models) -> tuple[str, ...]:
     return tuple(models)
 
 
-def refine_peak(names, z, t, w, g, zlo, zhi, lm, rss, val, se, rows, models=PEAK_MODELS):
+#: Settle the casts that a peak model's window fit describes to their noise
+#: (:func:`settled_casts`): their six-parameter fit is restarted only for its RMSE, not for
+#: its peak's distance from the binned maximum, and not held.  False: no cast is settled.
+SETTLE = True
+
+
+def peak_fits(z, t, w, g, zlo, zhi, lm, models=PEAK_MODELS) -> list[tuple]:
+    """The window fits (one start, the data's guess ``g``) of ``models``: ``(name, v, e, r, c)``.
+
+    ``v``/``e``: values and standard errors (the model's :func:`param_names` columns),
+    ``r``: RSS, ``c``: converged, per cast (:func:`refine_peak` compares them).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ctdkit.analytic import SigmoidProfile
+    >>> from ctdkit.thermocline.guess import guess_sorted
+    >>> z = np.broadcast_to(np.arange(100.0), (1, 100))
+    >>> prof = SigmoidProfile(kind="tanh", z0=40.0, h=4.0, t0=20.0, delta_t=5.0, g_deep=0.01)
+    >>> t = prof.temperature(z) + np.random.default_rng(0).normal(0.0, 0.01, z.shape)
+    >>> g, w = guess_sorted(z, t, np.array([100])), np.ones_like(t)
+    >>> lm = dict(loss="linear", f_scale=0.05, max_iter=300, ftol=1e-8, xtol=1e-8)
+    >>> fits = peak_fits(z, t, w, g, np.zeros(1), np.full(1, 99.0), lm)
+    >>> name, v, e, r, c = fits[0]
+    >>> name, round(float(v[0, 4]), 1), settled_casts(fits, g, t, w).tolist()
+    ('tanh', 40.0, [True])
+    """
+    out = []
+    for name in models:
+        sm = get_model(name)
+        v, e, r, c, _ = nonlinear_fit(sm, z, t, w, g, zlo, zhi, lm, ((1.0, 1.0),), None)
+        out.append((name, v, e, r, c))
+    return out
+
+
+def settled_casts(fits, g: Guess, t, w) -> np.ndarray | None:
+    """Casts that a peak model's window fit (:func:`peak_fits`) describes to their noise.
+
+    The fit converged with its peak inside its thermocline and a temperature drop across
+    it (``delta_t > 0``: a weak six-parameter thermocline can be fitted to its noise by a
+    rising sigmoid on a steep deep layer), and its RMSE is within :data:`MISFIT` noise
+    levels (:func:`~ctdkit.thermocline.solver.cast_noise`).  Their peak is that model's
+    whenever its AIC beats the six-parameter fit's (:func:`refine_peak`), so the
+    six-parameter fit's further starts do not run for its peak's distance from the binned
+    maximum (only for an RMSE beyond the noise and the shape's misfit,
+    :func:`~ctdkit.thermocline.solver.restart_cases`) and its held refit not at all.
+    """
+    if not SETTLE or not fits:
+        return None
+    nw = np.maximum(w.sum(-1), 1e-300)
+    noise = (MISFIT * cast_noise(g, t, w)) ** 2 * nw
+    out = np.zeros(t.shape[0], dtype=bool)
+    for name, v, _, r, c in fits:
+        sm = get_model(name)
+        with np.errstate(invalid="ignore"):
+            drop = v[:, param_names(sm).index("delta_t")] > 0
+            out |= c & has_peak(sm, v) & drop & (r <= noise)
+    return out
+
+
+def refine_peak(names, z, t, w, g, zlo, zhi, lm, rss, val, se, rows, models=PEAK_MODELS, fits=None):
     r"""The peak of the best-supported window fit: the six-parameter model's or a sigmoid's.
 
     Each of ``models`` (:data:`PEAK_MODELS`) is fitted (one start, the data's guess ``g``) to the
@@ -716,7 +793,8 @@ def refine_peak(names, z, t, w, g, zlo, zhi, lm, rss, val, se, rows, models=PEAK
     model whose shape the cast has.  The least AIC wins, the six-parameter fit's less
     :data:`AIC_TIE` (kept unless another is clearly better).  ``val``/``se`` get its
     ``z_max_gradient`` and ``max_gradient`` (in place); returns the RMSE of its
-    window fit and its model's name per row.
+    window fit and its model's name per row.  ``fits``: the models' window fits of every
+    cast (:func:`peak_fits`), else fitted here.
     """
     i_m, i_g = names.index("z_max_gradient"), names.index("max_gradient")
     z, t, w, g, zlo, zhi = z[rows], t[rows], w[rows], g.take(rows), zlo[rows], zhi[rows]
@@ -728,11 +806,14 @@ def refine_peak(names, z, t, w, g, zlo, zhi, lm, rss, val, se, rows, models=PEAK
     with np.errstate(invalid="ignore"):
         near = np.maximum(np.abs(cand[0][2] - za), h)
         noise = (MISFIT * cast_noise(g, t, w)) ** 2 * nw
-    for name in models if rows.size else ():
+    if fits is None:
+        fits = peak_fits(z, t, w, g, zlo, zhi, lm, models) if rows.size else []
+    else:
+        fits = [(k, v[rows], e[rows], r[rows], c[rows]) for k, v, e, r, c in fits]
+    for name, v, e, r, c in fits:
         sm = get_model(name)
         sn = param_names(sm)
         j_m, j_g = sn.index("z_max_gradient"), sn.index("max_gradient")
-        v, e, r, c, _ = nonlinear_fit(sm, z, t, w, g, zlo, zhi, lm, ((1.0, 1.0),), None)
         cand.append((name, r, v[:, j_m], v[:, j_g], e[:, [j_m, j_g]]))
         with np.errstate(invalid="ignore"):
             ok.append(c & has_peak(sm, v) & ((np.abs(v[:, j_m] - za) <= near) | (r <= noise)))

@@ -409,8 +409,12 @@ def has_peak(model: ThermoclineModel, val: FloatArray) -> np.ndarray:
     return ok
 
 
-def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
-    """Refit the casts whose free fit is misfit-dominated with the peak held at ``g.z_anchor``."""
+def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free, settled=None):
+    """Refit the casts whose free fit is misfit-dominated with the peak held at ``g.z_anchor``.
+
+    ``settled``: casts not refitted (their peak comes from another model, see
+    :func:`restart_cases`).
+    """
     val, se, rss, conv, it = free
     n = z.shape[0]
     held = np.zeros(n, dtype=bool)
@@ -422,7 +426,7 @@ def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
         ms = rss / np.maximum(w.sum(-1), 1e-300)
         misfit = ~(ms <= (MISFIT * cast_noise(g, t, w)) ** 2)
         away = ~(np.abs(zm - za) <= h)
-    idx = np.flatnonzero(misfit & away & np.isfinite(za))
+    idx = np.flatnonzero(misfit & away & np.isfinite(za) & ~_mask(settled, n))
     if not idx.size:
         return val, se, rss, conv, it, held
     sub = g.take(idx)
@@ -459,6 +463,32 @@ def hold_peak(model, z, t, w, g, zlo, zhi, opts, starts, restart, anchor, free):
     return val, se, rss, conv, it, held
 
 
+def _inverse(a: FloatArray) -> FloatArray:
+    """Inverses of a stack of matrices; if one is singular, by least squares (``pinv``).
+
+    A stack with a singular matrix (zero determinant: ``inv`` refuses the stack): the
+    inverse of each regular matrix that it reproduces to 1e-9 (``|a·inv - I|``), ``pinv``
+    for the others, so that a singular cast costs its own ``pinv``, not the whole stack's.
+    """
+    try:
+        return np.linalg.inv(a)
+    except np.linalg.LinAlgError:
+        pass
+    with np.errstate(invalid="ignore", over="ignore"):
+        det = np.linalg.det(a)
+    good = np.flatnonzero(np.isfinite(det) & (det != 0))
+    inv = np.empty_like(a)
+    pinv = np.ones(a.shape[0], dtype=bool)
+    if good.size:
+        inv[good] = np.linalg.inv(a[good])
+        with np.errstate(invalid="ignore", over="ignore"):
+            off = np.abs(np.matmul(a[good], inv[good]) - np.eye(a.shape[-1])).max(axis=(-2, -1))
+        pinv[good[off <= 1e-9]] = False
+    if pinv.any():
+        inv[pinv] = np.linalg.pinv(a[pinv])
+    return inv
+
+
 def _stderr_delta(
     model: ThermoclineModel, theta: FloatArray, cov: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
@@ -493,7 +523,11 @@ def width_pairs(starts) -> tuple[tuple[float, float], ...]:
 
 def cast_noise(g: Guess, t: FloatArray, w: FloatArray) -> FloatArray:
     """The noise of each whole cast, else (fewer than 3 levels) of its fit window."""
-    return np.where(np.isfinite(g.noise), g.noise, noise_level(t, w))
+    out = np.array(g.noise, dtype=np.float64)
+    few = np.flatnonzero(~np.isfinite(out))
+    if few.size:  # only these (the noise of every window: ~60 ms per 2000 casts and stage)
+        out[few] = noise_level(t[few], w[few])
+    return out
 
 
 def _start_thetas(model, g: Guess, factors) -> FloatArray:
@@ -517,7 +551,7 @@ def _start_thetas(model, g: Guess, factors) -> FloatArray:
 
 
 def restart_cases(
-    model, g, t, w, cost, theta, zlo, zhi, restart, peak=None, shape=None
+    model, g, t, w, cost, theta, zlo, zhi, restart, peak=None, shape=None, settled=None
 ) -> np.ndarray:
     r"""Casts whose first fit is bad enough to run the further starts (a boolean mask).
 
@@ -530,7 +564,9 @@ def restart_cases(
       the noise plus the misfit of the model's shape (:data:`SHAPE` of the drop ΔT across
       the thermocline, ``Guess.delta_t``), added in quadrature;
     * the fitted peak lies more than :data:`HOLD` bins from the binned gradient maximum
-      (``Guess.z_anchor``): the casts :func:`hold_peak` would otherwise hold.
+      (``Guess.z_anchor``): the casts :func:`hold_peak` would otherwise hold; not for the
+      casts ``settled`` (a mask), whose peak another model gives
+      (:func:`~ctdkit.thermocline.batch.settled_casts`).
 
     A smooth thermocline of another shape than the model's (misfit ≈ 1.3 % of ΔT, peak by
     the binned maximum) keeps its first optimum; a staircase's other step, a wrong width
@@ -545,15 +581,35 @@ def restart_cases(
             if peak is None and model.peak_index is not None:
                 zk = theta[:, model.peak_index]
                 h = HOLD * np.maximum(g.spacing, 1.0)
-                far |= ~(np.abs(zk - np.clip(g.z_anchor, zlo, zhi)) <= h)
+                away = ~(np.abs(zk - np.clip(g.z_anchor, zlo, zhi)) <= h)
+                far |= away & ~_mask(settled, zk.size)
             bad &= far
     return bad
 
 
-def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None, shape=None):
+def _mask(settled, n: int) -> np.ndarray:
+    """``settled`` as a boolean mask of ``n`` casts (None: none)."""
+    return np.zeros(n, dtype=bool) if settled is None else np.asarray(settled, dtype=bool)
+
+
+def nonlinear_fit(
+    model,
+    z,
+    t,
+    w,
+    g,
+    zlo,
+    zhi,
+    opts,
+    starts,
+    restart,
+    peak=None,
+    shape=None,
+    settled=None,
+):
     """Multi-start Levenberg–Marquardt of the casts of a fit window; values, errors, RSS, status.
 
-    ``peak`` (low, high) holds the peak; ``shape`` is :func:`restart_cases`'.
+    ``peak`` (low, high) holds the peak; ``shape`` and ``settled`` are :func:`restart_cases`'.
     """
     n = z.shape[0]
     lo, hi = model.bounds(zlo, zhi, g.spacing)
@@ -569,7 +625,7 @@ def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None,
         again = np.arange(n)
         if restart is not None:
             again = np.flatnonzero(
-                restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak, shape)
+                restart_cases(model, g, t, w, cost, theta, zlo, zhi, restart, peak, shape, settled)
             )
         if again.size:
             k = len(starts) - 1
@@ -616,10 +672,6 @@ def nonlinear_fit(model, z, t, w, g, zlo, zhi, opts, starts, restart, peak=None,
     nn = (w > 0).sum(-1)
     dof = np.maximum(nn - theta.shape[1], 1)
     s2 = rss / dof
-    try:
-        inv = np.linalg.inv(a)
-    except np.linalg.LinAlgError:
-        inv = np.linalg.pinv(a)
-    cov = inv * s2[:, None, None]
+    cov = _inverse(a) * s2[:, None, None]
     val, se = _stderr_delta(model, theta, cov)
     return val, se, rss, conv, iters
