@@ -137,3 +137,24 @@ def test_gather_window_compiled_equals_numpy(n, m, seed):
     ws = rng.choice([0.0, 1.0, 2.5], (n, m))
     inwin = rng.random((n, m)) < rng.uniform(0, 1)
     _equal(*_both(batch, "GATHER_LOOP", batch.gather_window, zs, ts, ws, inwin))
+
+
+@needs_numba
+@pytest.mark.parametrize("p", [4, 7])
+def test_small_solver_solves_and_equals_its_python_source(p):
+    # the compiled loop's solver (its size a compile-time constant, loops unrolled): the
+    # solution of a x = b, bit for bit that of the same code run as Python (same operations
+    # in the same order: no fused multiply-add, no reordering), and pinv for a singular a
+    from ctdkit.thermocline import solver
+
+    solve = solver.small_solver(p)
+    rng = np.random.default_rng(p)
+    m, x, xp = np.empty((p, p)), np.empty(p), np.empty(p)
+    for _ in range(40):
+        a, b = rng.normal(size=(p, p)), rng.normal(size=p)  # pivoting on most rows
+        assert solve(a, b, m, x) and solve.py_func(a, b, m.copy(), xp)
+        np.testing.assert_array_equal(x, xp)
+        np.testing.assert_allclose(a @ x, b, atol=1e-9 * np.abs(a).sum())
+    a[:, -1] = 0.0  # singular: the last pivot is zero
+    assert not solve(a, b, m, x)
+    np.testing.assert_allclose(x, np.linalg.pinv(a) @ b, rtol=1e-12)
