@@ -158,3 +158,25 @@ def test_small_solver_solves_and_equals_its_python_source(p):
     a[:, -1] = 0.0  # singular: the last pivot is zero
     assert not solve(a, b, m, x)
     np.testing.assert_allclose(x, np.linalg.pinv(a) @ b, rtol=1e-12)
+
+
+@needs_numba
+def test_cholesky_solver_agrees_with_the_elimination_and_falls_back():
+    # the damped step's solver: on positive definite systems (J^T W J plus a positive
+    # diagonal, as the Levenberg-Marquardt step's) the elimination's solution to rounding;
+    # a matrix that is not positive definite gets the elimination's result, bit for bit
+    from ctdkit.thermocline import solver
+
+    chol, ge = solver.cholesky_solver(7), solver.small_solver(7)
+    rng = np.random.default_rng(3)
+    m, x, y = np.empty((7, 7)), np.empty(7), np.empty(7)
+    for _ in range(40):
+        j = rng.normal(size=(7, 30)) * rng.uniform(0.01, 100, (7, 1))
+        a = j @ j.T
+        a += 1e-3 * np.diag(np.diag(a))
+        b = rng.normal(size=7)
+        assert chol(a, b, m, x) and ge(a, b, m, y)
+        np.testing.assert_allclose(x, y, rtol=1e-8, atol=1e-12 * np.abs(y).max())
+    a = rng.normal(size=(7, 7))  # indefinite: the elimination's answer
+    assert chol(a, b, m, x) == ge(a, b, m, y)
+    np.testing.assert_array_equal(x, y)

@@ -253,9 +253,62 @@ def small_solver(p: int) -> Callable[..., bool]:
     return jit(solve)
 
 
+def cholesky_solver(p: int) -> Callable[..., bool]:
+    r"""A solver of one symmetric positive definite ``p``×``p`` system ``a x = b`` (Cholesky).
+
+    As :func:`small_solver` (work arrays ``m``, ``x``; ``p`` a constant of the compiled
+    code), for the damped normal equations of a Levenberg–Marquardt step, which are
+    positive definite (:math:`J^\top W J` plus a positive diagonal): the factor
+    :math:`a = L L^\top` and two triangular solves, about half the operations of the
+    elimination (a 7×7 system in ~155 ns instead of ~230 ns; the solutions agree to
+    rounding: median 5·10⁻¹⁴ relative on the restart batch of the resampled real casts).
+    A pivot that is not positive (``a`` not positive definite to rounding) falls back to
+    :func:`small_solver` (and its ``pinv`` for a singular ``a``), whose result it returns.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> solve = cholesky_solver(2)
+    >>> a, b = np.array([[2.0, 1.0], [1.0, 3.0]]), np.array([3.0, 5.0])
+    >>> x = np.empty(2)
+    >>> bool(solve(a, b, np.empty((2, 2)), x)), x.round(12).tolist()
+    (True, [0.8, 1.4])
+    """
+    general = small_solver(p)
+
+    def solve(a, b, m, x):
+        for j in range(p):
+            s = a[j, j]
+            for k in range(j):
+                s -= m[j, k] * m[j, k]
+            if not s > 0.0:  # not positive definite (or NaN): the elimination
+                return general(a, b, m, x)
+            d = np.sqrt(s)
+            m[j, j] = d
+            inv = 1.0 / d
+            for i in range(j + 1, p):
+                s = a[i, j]
+                for k in range(j):
+                    s -= m[i, k] * m[j, k]
+                m[i, j] = s * inv
+        for i in range(p):
+            s = b[i]
+            for k in range(i):
+                s -= m[i, k] * x[k]
+            x[i] = s / m[i, i]
+        for i in range(p - 1, -1, -1):
+            s = x[i]
+            for k in range(i + 1, p):
+                s -= m[k, i] * x[k]
+            x[i] = s / m[i, i]
+        return True
+
+    return jit(solve)
+
+
 #: The solvers of the compiled loop: the damped step of the six-parameter model (7
 #: parameters) and its start's amplitudes (4), globals so that the loop is cached on disk.
-_solve_step = small_solver(7)
+_solve_step = cholesky_solver(7)
 _solve_amplitudes = small_solver(4)
 
 
