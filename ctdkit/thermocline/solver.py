@@ -7,10 +7,10 @@ from typing import Literal
 
 import numpy as np
 
-from ctdkit._numba import LazyKernel, jit, njit
+from ctdkit._numba import LazyKernel, jit
 from ctdkit._typing import FloatArray
 from ctdkit.thermocline.guess import Guess
-from ctdkit.thermocline.models import DERIVED, FUSED, ThermoclineModel, param_names
+from ctdkit.thermocline.models import DERIVED, FUSED, ThermoclineModel, get_model, param_names
 from ctdkit.thermocline.rows import noise_level
 
 __all__ = [
@@ -306,17 +306,6 @@ def cholesky_solver(p: int) -> Callable[..., bool]:
     return jit(solve)
 
 
-#: The solvers of the compiled loop: the damped step of the six-parameter model (7
-#: parameters) and its start's amplitudes (4), globals so that the loop is cached on disk.
-_solve_step = cholesky_solver(7)
-_solve_amplitudes = small_solver(4)
-
-
-#: The fused normal-equation kernel the compiled loop calls (a global, so that the
-#: compiled loop is cached on disk: a kernel passed as an argument is not).
-_six_kernel = FUSED.get("six-parameter")
-
-
 def _take(cur, a, grad, th, a1, g1, p):
     """The trial state (``th``, ``a1``, ``g1``: the kernel's output) made the current one.
 
@@ -332,135 +321,149 @@ def _take(cur, a, grad, th, a1, g1, p):
 _take = jit(_take, inline=True)
 
 
-def _lm_cast_loop(z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol, xtol):
-    """:func:`_lm` of the six-parameter model (linear loss), one cast after the other.
+def cast_loop(kernel: Callable[..., None], p: int, n_amp: int, top: bool) -> Callable[..., tuple]:
+    """:func:`_lm` (linear loss) of one model, one cast after the other: the loop to compile.
 
     The same iteration as the batched numpy loop (amplitudes solved first, damping /5
     on a downhill step and ×8 otherwise, the same stops), compiled: no per-iteration
-    array bookkeeping.  The normal equations are the fused kernel's
-    (:data:`~ctdkit.thermocline.models.FUSED`); the projection is
-    :meth:`SixParameterModel.project`.
+    array bookkeeping.  ``kernel`` gives the cost and normal equations of the model's
+    ``p`` parameters (a compiled :data:`~ctdkit.thermocline.models.FUSED` kernel),
+    ``n_amp`` is the number of its amplitudes, ``top`` applies
+    :meth:`SixParameterModel.project` (the thermocline top at or below the shallowest
+    level).  ``p`` and ``n_amp`` are constants of the compiled code (its solvers,
+    :func:`cholesky_solver` for the damped step and :func:`small_solver` for the
+    amplitudes, unrolled).  Returns ``loop(z, t, w, src, theta, lo, hi, zlo, lin,
+    max_iter, ftol, xtol)`` → ``theta, conv, iters, a, cost``.
     """
-    n, p = theta.shape
-    nl = lin.size
-    conv = np.zeros(n, dtype=np.bool_)
-    iters = np.zeros(n, dtype=np.int64)
-    a_out = np.zeros((n, p, p))
-    cost_out = np.empty(n)
-    row = np.empty(1, dtype=np.int64)
-    th = np.empty((1, p))
-    c1 = np.empty(1)
-    a1 = np.empty((1, p, p))
-    g1 = np.empty((1, p))
-    a = np.empty((p, p))
-    grad = np.empty(p)
-    cur = np.empty(p)
-    damp = np.empty((p, p))
-    work = np.empty((p, p))
-    step = np.empty(p)
-    sub = np.empty((nl, nl))
-    rhs = np.empty(nl)
-    wsub = np.empty((nl, nl))
-    d = np.empty(nl)
-    for i in range(n):
-        row[0] = src[i]
-        for u in range(p):
-            cur[u] = th[0, u] = theta[i, u]
-        _six_kernel(z, t, w, row, th, c1, a1, g1)
-        cost = c1[0]
-        _take(cur, a, grad, th, a1, g1, p)
-        if np.isfinite(cost) and nl:
-            for u in range(nl):
-                rhs[u] = grad[lin[u]]
-                for v in range(nl):
-                    sub[u, v] = a[lin[u], lin[v]]
-            for u in range(nl):
-                sub[u, u] += 1e-12 * max(sub[u, u], 1e-300)
-            _solve_amplitudes(sub, rhs, wsub, d)
+    solve_step, solve_amplitudes = cholesky_solver(p), small_solver(n_amp)
+
+    def loop(z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol, xtol):
+        n = theta.shape[0]
+        nl = lin.size
+        conv = np.zeros(n, dtype=np.bool_)
+        iters = np.zeros(n, dtype=np.int64)
+        a_out = np.zeros((n, p, p))
+        cost_out = np.empty(n)
+        row = np.empty(1, dtype=np.int64)
+        th = np.empty((1, p))
+        c1 = np.empty(1)
+        a1 = np.empty((1, p, p))
+        g1 = np.empty((1, p))
+        a = np.empty((p, p))
+        grad = np.empty(p)
+        cur = np.empty(p)
+        damp = np.empty((p, p))
+        work = np.empty((p, p))
+        step = np.empty(p)
+        sub = np.empty((nl, nl))
+        rhs = np.empty(nl)
+        wsub = np.empty((nl, nl))
+        d = np.empty(nl)
+        for i in range(n):
+            row[0] = src[i]
             for u in range(p):
-                th[0, u] = cur[u]
-            for u in range(nl):
-                th[0, lin[u]] -= d[u]
-            _six_kernel(z, t, w, row, th, c1, a1, g1)
-            if np.isfinite(c1[0]) and c1[0] < cost:
-                cost = c1[0]
-                _take(cur, a, grad, th, a1, g1, p)
-        lam = 1e-3
-        if np.isfinite(cost):
-            for _ in range(max_iter):
-                iters[i] += 1
+                cur[u] = th[0, u] = theta[i, u]
+            kernel(z, t, w, row, th, c1, a1, g1)
+            cost = c1[0]
+            _take(cur, a, grad, th, a1, g1, p)
+            if np.isfinite(cost) and nl:
+                for u in range(nl):
+                    rhs[u] = grad[lin[u]]
+                    for v in range(nl):
+                        sub[u, v] = a[lin[u], lin[v]]
+                for u in range(nl):
+                    sub[u, u] += 1e-12 * max(sub[u, u], 1e-300)
+                solve_amplitudes(sub, rhs, wsub, d)
                 for u in range(p):
-                    for v in range(p):
-                        damp[u, v] = a[u, v]
-                    damp[u, u] += lam * max(a[u, u], 1e-12)
-                _solve_step(damp, grad, work, step)
-                for u in range(p):
-                    th[0, u] = min(max(cur[u] - step[u], lo[i, u]), hi[i, u])
-                th[0, 5] = min(th[0, 5], np.log(max(th[0, 4] - zlo[i], 1e-3)))
-                # reduction of the cost predicted by the linearised model for this step
-                pred = 0.0
-                for u in range(p):
-                    step[u] = th[0, u] - cur[u]
-                for u in range(p):
-                    q = 0.0
-                    for v in range(p):
-                        q += a[u, v] * step[v]
-                    pred -= 2.0 * grad[u] * step[u] + step[u] * q
-                flat = pred <= ftol * max(cost, 1e-300)
-                _six_kernel(z, t, w, row, th, c1, a1, g1)
-                if np.isfinite(c1[0]) and c1[0] <= cost:
-                    dmax, tmax = 0.0, 0.0
-                    for u in range(p):
-                        dmax = max(dmax, abs(step[u]))
-                        tmax = max(tmax, abs(cur[u]))
-                    small = (
-                        cost - c1[0] <= ftol * max(cost, 1e-300)
-                        or dmax / (1.0 + tmax) <= xtol
-                        or c1[0] == 0.0
-                    )
+                    th[0, u] = cur[u]
+                for u in range(nl):
+                    th[0, lin[u]] -= d[u]
+                kernel(z, t, w, row, th, c1, a1, g1)
+                if np.isfinite(c1[0]) and c1[0] < cost:
                     cost = c1[0]
                     _take(cur, a, grad, th, a1, g1, p)
-                    lam = max(lam / 5.0, 1e-12)
-                    if small:
-                        conv[i] = True
-                        break
-                else:
-                    lam *= 8.0
-                    if lam > STALL:
-                        break  # a stall: not converged
-                    if flat:
-                        conv[i] = True
-                        break
-        for u in range(p):
-            theta[i, u] = cur[u]
-            for v in range(p):
-                a_out[i, u, v] = a[u, v]
-        cost_out[i] = cost
-    return theta, conv, iters, a_out, cost_out
+            lam = 1e-3
+            if np.isfinite(cost):
+                for _ in range(max_iter):
+                    iters[i] += 1
+                    for u in range(p):
+                        for v in range(p):
+                            damp[u, v] = a[u, v]
+                        damp[u, u] += lam * max(a[u, u], 1e-12)
+                    solve_step(damp, grad, work, step)
+                    for u in range(p):
+                        th[0, u] = min(max(cur[u] - step[u], lo[i, u]), hi[i, u])
+                    if top:  # SixParameterModel.project
+                        th[0, 5] = min(th[0, 5], np.log(max(th[0, 4] - zlo[i], 1e-3)))
+                    # reduction of the cost predicted by the linearised model for this step
+                    pred = 0.0
+                    for u in range(p):
+                        step[u] = th[0, u] - cur[u]
+                    for u in range(p):
+                        q = 0.0
+                        for v in range(p):
+                            q += a[u, v] * step[v]
+                        pred -= 2.0 * grad[u] * step[u] + step[u] * q
+                    flat = pred <= ftol * max(cost, 1e-300)
+                    kernel(z, t, w, row, th, c1, a1, g1)
+                    if np.isfinite(c1[0]) and c1[0] <= cost:
+                        dmax, tmax = 0.0, 0.0
+                        for u in range(p):
+                            dmax = max(dmax, abs(step[u]))
+                            tmax = max(tmax, abs(cur[u]))
+                        small = (
+                            cost - c1[0] <= ftol * max(cost, 1e-300)
+                            or dmax / (1.0 + tmax) <= xtol
+                            or c1[0] == 0.0
+                        )
+                        cost = c1[0]
+                        _take(cur, a, grad, th, a1, g1, p)
+                        lam = max(lam / 5.0, 1e-12)
+                        if small:
+                            conv[i] = True
+                            break
+                    else:
+                        lam *= 8.0
+                        if lam > STALL:
+                            break  # a stall: not converged
+                        if flat:
+                            conv[i] = True
+                            break
+            for u in range(p):
+                theta[i, u] = cur[u]
+                for v in range(p):
+                    a_out[i, u, v] = a[u, v]
+            cost_out[i] = cost
+        return theta, conv, iters, a_out, cost_out
+
+    return loop
 
 
 class _CastLoop(LazyKernel):
-    """The lazily compiled cast loop: its global kernel is compiled first.
+    """The cast loop of one model (:func:`cast_loop`), made and compiled at its first call.
 
-    numba types the globals of a function when it compiles it, and a
-    :class:`~ctdkit._numba.LazyKernel` is no numba type: the fused kernel is
-    swapped for its dispatcher just before the loop is compiled.
+    numba types the free variables of a function when it compiles it, and a
+    :class:`~ctdkit._numba.LazyKernel` is no numba type: the loop is made with the
+    compiled dispatcher of the model's fused kernel, just before it is compiled.
     """
 
+    __slots__ = ("_name",)
+
+    def __init__(self, name: str) -> None:
+        super().__init__(cast_loop)
+        self._name = name
+
     def compiled(self):  # noqa: ANN201
-        global _six_kernel
-        if isinstance(_six_kernel, LazyKernel):
-            _six_kernel = _six_kernel.compiled()
+        if self.py_func is cast_loop:
+            mdl = get_model(self._name)
+            kernel = FUSED[self._name].compiled()
+            top = self._name == "six-parameter"
+            self.py_func = cast_loop(kernel, len(mdl.params), len(mdl.amplitudes), top)
         return super().compiled()
 
 
-_lm_cast_loop_numba = _CastLoop(_lm_cast_loop) if njit(_lm_cast_loop) is not None else None
 #: Compiled per-cast Levenberg–Marquardt by model (linear loss; the batched loop otherwise).
-CAST_LOOP = (
-    {}
-    if _lm_cast_loop_numba is None or "six-parameter" not in FUSED
-    else {"six-parameter": _lm_cast_loop_numba}
-)
+CAST_LOOP = {k: _CastLoop(k) for k in ("six-parameter", "tanh") if k in FUSED}
 
 
 #: Relative cost difference below which two starts' fits count as equally good (the
