@@ -349,6 +349,10 @@ class SixParameterModel(ThermoclineModel):
         return pub[:, [4, 6, 5, 2]]
 
 
+#: The Jacobian columns of the six-parameter model that are not zero on its upper arc.
+_UPPER = (0, 1, 2, 4, 5)
+
+
 def _six_normal_equations(z, t, w, rows, theta, cost, a, g):
     """Cost, JᵀWJ and JᵀWr of the six-parameter model, one pass per cast (no Jacobian stored).
 
@@ -427,6 +431,16 @@ def _six_normal_equations(z, t, w, rows, theta, cost, a, g):
             jj[6] = -(2.0 / 3.0) * (gm - gb) * hb * ub3
             r = t0 + ga * jj[1] + gm * jj[2] + gb * jj[3] - t[i, m]
             c += wm * r * r
+            if d <= 0.0:
+                # the upper arc (u_b = 0): dT/dG_b = dT/dlog h_b = 0, whose products
+                # would add zeros: the other five columns only (the same sums)
+                for ui in range(5):
+                    u = _UPPER[ui]
+                    wj = wm * jj[u]
+                    g[k, u] += wj * r
+                    for vi in range(ui + 1):
+                        a[k, u, _UPPER[vi]] += wj * jj[_UPPER[vi]]
+                continue
             for u in range(7):
                 wj = wm * jj[u]
                 g[k, u] += wj * r
