@@ -20,11 +20,14 @@ __all__ = [
     "SHAPE",
     "STALL",
     "Loss",
+    "cast_loop",
     "cast_noise",
+    "cholesky_solver",
     "has_peak",
     "hold_peak",
     "nonlinear_fit",
     "restart_cases",
+    "small_solver",
     "width_pairs",
 ]
 
