@@ -164,7 +164,7 @@ def test_small_solver_solves_and_equals_its_python_source(p):
 def test_cholesky_solver_agrees_with_the_elimination_and_falls_back():
     # the damped step's solver: on positive definite systems (J^T W J plus a positive
     # diagonal, as the Levenberg-Marquardt step's) the elimination's solution to rounding;
-    # a matrix that is not positive definite gets the elimination's result, bit for bit
+    # a matrix that is not positive definite is refused (False: the loop then eliminates)
     from ctdkit.thermocline import solver
 
     chol, ge = solver.cholesky_solver(7), solver.small_solver(7)
@@ -177,9 +177,10 @@ def test_cholesky_solver_agrees_with_the_elimination_and_falls_back():
         b = rng.normal(size=7)
         assert chol(a, b, m, x) and ge(a, b, m, y)
         np.testing.assert_allclose(x, y, rtol=1e-8, atol=1e-12 * np.abs(y).max())
-    a = rng.normal(size=(7, 7))  # indefinite: the elimination's answer
-    assert chol(a, b, m, x) == ge(a, b, m, y)
-    np.testing.assert_array_equal(x, y)
+    a = rng.normal(size=(7, 7))
+    a = a + a.T  # symmetric, indefinite
+    assert not chol(a, b, m, x)
+    assert not chol(np.full((7, 7), np.nan), b, m, x)
 
 
 @needs_numba

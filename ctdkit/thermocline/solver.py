@@ -10,7 +10,7 @@ import numpy as np
 from ctdkit._numba import LazyKernel, jit
 from ctdkit._typing import FloatArray
 from ctdkit.thermocline.guess import Guess
-from ctdkit.thermocline.models import DERIVED, FUSED, ThermoclineModel, get_model, param_names
+from ctdkit.thermocline.models import DERIVED, FUSED, ThermoclineModel, param_names
 from ctdkit.thermocline.rows import noise_level
 
 __all__ = [
@@ -265,8 +265,8 @@ def cholesky_solver(p: int) -> Callable[..., bool]:
     :math:`a = L L^\top` and two triangular solves, about half the operations of the
     elimination (a 7×7 system in ~155 ns instead of ~230 ns; the solutions agree to
     rounding: median 5·10⁻¹⁴ relative on the restart batch of the resampled real casts).
-    A pivot that is not positive (``a`` not positive definite to rounding) falls back to
-    :func:`small_solver` (and its ``pinv`` for a singular ``a``), whose result it returns.
+    A pivot that is not positive (``a`` not positive definite to rounding, or NaN) stops
+    it: it returns False and ``x`` is not the solution (solve with :func:`small_solver`).
 
     Examples
     --------
@@ -277,15 +277,14 @@ def cholesky_solver(p: int) -> Callable[..., bool]:
     >>> bool(solve(a, b, np.empty((2, 2)), x)), x.round(12).tolist()
     (True, [0.8, 1.4])
     """
-    general = small_solver(p)
 
     def solve(a, b, m, x):
         for j in range(p):
             s = a[j, j]
             for k in range(j):
                 s -= m[j, k] * m[j, k]
-            if not s > 0.0:  # not positive definite (or NaN): the elimination
-                return general(a, b, m, x)
+            if not s > 0.0:  # not positive definite (or NaN)
+                return False
             d = np.sqrt(s)
             m[j, j] = d
             inv = 1.0 / d
@@ -324,21 +323,36 @@ def _take(cur, a, grad, th, a1, g1, p):
 _take = jit(_take, inline=True)
 
 
-def cast_loop(kernel: Callable[..., None], p: int, n_amp: int, top: bool) -> Callable[..., tuple]:
-    """:func:`_lm` (linear loss) of one model, one cast after the other: the loop to compile.
+#: The compiled loop's solvers and kernels, globals: numba's disk cache keys a closure by
+#: its cells, and a dispatcher pickles with an id of its process (a loop that captured
+#: them was compiled again in every process, ~5 s).  The kernels are swapped for their
+#: dispatchers before the loop is compiled (:class:`_CastLoop`).
+_chol7, _ge7, _chol6, _ge6, _ge4 = (
+    cholesky_solver(7),
+    small_solver(7),
+    cholesky_solver(6),
+    small_solver(6),
+    small_solver(4),
+)
+_six_kernel, _tanh_kernel = FUSED.get("six-parameter"), FUSED.get("tanh")
 
-    The same iteration as the batched numpy loop (amplitudes solved first, damping /5
-    on a downhill step and ×8 otherwise, the same stops), compiled: no per-iteration
-    array bookkeeping.  ``kernel`` gives the cost and normal equations of the model's
-    ``p`` parameters (a compiled :data:`~ctdkit.thermocline.models.FUSED` kernel),
-    ``n_amp`` is the number of its amplitudes, ``top`` applies
-    :meth:`SixParameterModel.project` (the thermocline top at or below the shallowest
-    level).  ``p`` and ``n_amp`` are constants of the compiled code (its solvers,
-    :func:`cholesky_solver` for the damped step and :func:`small_solver` for the
-    amplitudes, unrolled).  Returns ``loop(z, t, w, src, theta, lo, hi, zlo, lin,
-    max_iter, ftol, xtol)`` → ``theta, conv, iters, a, cost``.
+
+def cast_loop(p: int, six: bool) -> Callable[..., tuple]:
+    """:func:`_lm` (linear loss) of the six-parameter (``six``) or the tanh model, cast by cast.
+
+    Returns the loop to compile, ``loop(z, t, w, src, theta, lo, hi, zlo, lin, max_iter,
+    ftol, xtol)`` → ``theta, conv, iters, a, cost``, for ``p`` parameters (7 or 6): the
+    same iteration as the batched numpy loop (amplitudes solved first, damping /5 on a
+    downhill step and ×8 otherwise, the same stops), compiled: no per-iteration array
+    bookkeeping.  The normal equations are the model's fused kernel's
+    (:data:`~ctdkit.thermocline.models.FUSED`); the damped step is solved by
+    :func:`cholesky_solver` (:func:`small_solver` where it fails), the four amplitudes
+    by :func:`small_solver`; the six-parameter model's projection is
+    :meth:`SixParameterModel.project`.  ``p`` and ``six`` are constants of the compiled
+    code (its loops unrolled, the other model's branches gone): closed over as numbers
+    only, so that numba's disk cache, which keys a closure by its cells, finds it again
+    in the next process.
     """
-    solve_step, solve_amplitudes = cholesky_solver(p), small_solver(n_amp)
 
     def loop(z, t, w, src, theta, lo, hi, zlo, lin, max_iter, ftol, xtol):
         n = theta.shape[0]
@@ -366,7 +380,10 @@ def cast_loop(kernel: Callable[..., None], p: int, n_amp: int, top: bool) -> Cal
             row[0] = src[i]
             for u in range(p):
                 cur[u] = th[0, u] = theta[i, u]
-            kernel(z, t, w, row, th, c1, a1, g1)
+            if six:  # the model's kernel (a constant: the other branch is compiled out)
+                _six_kernel(z, t, w, row, th, c1, a1, g1)
+            else:
+                _tanh_kernel(z, t, w, row, th, c1, a1, g1)
             cost = c1[0]
             _take(cur, a, grad, th, a1, g1, p)
             if np.isfinite(cost) and nl:
@@ -376,12 +393,15 @@ def cast_loop(kernel: Callable[..., None], p: int, n_amp: int, top: bool) -> Cal
                         sub[u, v] = a[lin[u], lin[v]]
                 for u in range(nl):
                     sub[u, u] += 1e-12 * max(sub[u, u], 1e-300)
-                solve_amplitudes(sub, rhs, wsub, d)
+                _ge4(sub, rhs, wsub, d)
                 for u in range(p):
                     th[0, u] = cur[u]
                 for u in range(nl):
                     th[0, lin[u]] -= d[u]
-                kernel(z, t, w, row, th, c1, a1, g1)
+                if six:  # the model's kernel (a constant: the other branch is compiled out)
+                    _six_kernel(z, t, w, row, th, c1, a1, g1)
+                else:
+                    _tanh_kernel(z, t, w, row, th, c1, a1, g1)
                 if np.isfinite(c1[0]) and c1[0] < cost:
                     cost = c1[0]
                     _take(cur, a, grad, th, a1, g1, p)
@@ -393,10 +413,15 @@ def cast_loop(kernel: Callable[..., None], p: int, n_amp: int, top: bool) -> Cal
                         for v in range(p):
                             damp[u, v] = a[u, v]
                         damp[u, u] += lam * max(a[u, u], 1e-12)
-                    solve_step(damp, grad, work, step)
+                    # the damped step: Cholesky, the elimination where it fails
+                    if six:
+                        if not _chol7(damp, grad, work, step):
+                            _ge7(damp, grad, work, step)
+                    elif not _chol6(damp, grad, work, step):
+                        _ge6(damp, grad, work, step)
                     for u in range(p):
                         th[0, u] = min(max(cur[u] - step[u], lo[i, u]), hi[i, u])
-                    if top:  # SixParameterModel.project
+                    if six:  # SixParameterModel.project
                         th[0, 5] = min(th[0, 5], np.log(max(th[0, 4] - zlo[i], 1e-3)))
                     # reduction of the cost predicted by the linearised model for this step
                     pred = 0.0
@@ -408,7 +433,10 @@ def cast_loop(kernel: Callable[..., None], p: int, n_amp: int, top: bool) -> Cal
                             q += a[u, v] * step[v]
                         pred -= 2.0 * grad[u] * step[u] + step[u] * q
                     flat = pred <= ftol * max(cost, 1e-300)
-                    kernel(z, t, w, row, th, c1, a1, g1)
+                    if six:  # the model's kernel (a constant: the other branch is compiled out)
+                        _six_kernel(z, t, w, row, th, c1, a1, g1)
+                    else:
+                        _tanh_kernel(z, t, w, row, th, c1, a1, g1)
                     if np.isfinite(c1[0]) and c1[0] <= cost:
                         dmax, tmax = 0.0, 0.0
                         for u in range(p):
@@ -443,30 +471,28 @@ def cast_loop(kernel: Callable[..., None], p: int, n_amp: int, top: bool) -> Cal
 
 
 class _CastLoop(LazyKernel):
-    """The cast loop of one model (:func:`cast_loop`), made and compiled at its first call.
+    """The lazily compiled cast loop: its global kernels are compiled first.
 
-    numba types the free variables of a function when it compiles it, and a
-    :class:`~ctdkit._numba.LazyKernel` is no numba type: the loop is made with the
-    compiled dispatcher of the model's fused kernel, just before it is compiled.
+    numba types the globals of a function when it compiles it, and a
+    :class:`~ctdkit._numba.LazyKernel` is no numba type: the fused kernels are
+    swapped for their dispatchers just before the loop is compiled.
     """
 
-    __slots__ = ("_name",)
-
-    def __init__(self, name: str) -> None:
-        super().__init__(cast_loop)
-        self._name = name
-
     def compiled(self):  # noqa: ANN201
-        if self.py_func is cast_loop:
-            mdl = get_model(self._name)
-            kernel = FUSED[self._name].compiled()
-            top = self._name == "six-parameter"
-            self.py_func = cast_loop(kernel, len(mdl.params), len(mdl.amplitudes), top)
+        global _six_kernel, _tanh_kernel
+        if isinstance(_six_kernel, LazyKernel):
+            _six_kernel = _six_kernel.compiled()
+        if isinstance(_tanh_kernel, LazyKernel):
+            _tanh_kernel = _tanh_kernel.compiled()
         return super().compiled()
 
 
 #: Compiled per-cast Levenberg–Marquardt by model (linear loss; the batched loop otherwise).
-CAST_LOOP = {k: _CastLoop(k) for k in ("six-parameter", "tanh") if k in FUSED}
+CAST_LOOP = (
+    {"six-parameter": _CastLoop(cast_loop(7, True)), "tanh": _CastLoop(cast_loop(6, False))}
+    if {"six-parameter", "tanh"} <= set(FUSED)
+    else {}
+)
 
 
 #: Relative cost difference below which two starts' fits count as equally good (the
