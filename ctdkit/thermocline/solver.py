@@ -86,7 +86,9 @@ def _lm(
     n, p = theta.shape
     src = np.arange(n) if src is None else src
     theta = model.project(np.clip(theta, lo, hi), zlo)
-    loop = CAST_LOOP.get(model.name) if loss == "linear" and COMPILED_LOOP else None
+    # the compiled loop calls the model's fused kernel: only where the model has one
+    fused_loop = loss == "linear" and COMPILED_LOOP and model.name in FUSED
+    loop = CAST_LOOP.get(model.name) if fused_loop else None
     if loop is not None:
         return loop(
             z,
