@@ -181,33 +181,3 @@ def test_cholesky_solver_agrees_with_the_elimination_and_falls_back():
     a = a + a.T  # symmetric, indefinite
     assert not chol(a, b, m, x)
     assert not chol(np.full((7, 7), np.nan), b, m, x)
-
-
-@needs_numba
-def test_tanh_grid_gradient_equals_the_numpy_gradient():
-    # the compiled gradient of SigmoidModel.derived's search for the maximum: numpy's
-    # expression term by term, equal to rounding (tanh from the C library, numpy's within
-    # an ulp), and the same derived peak
-    rng = np.random.default_rng(4)
-    n = 50
-    pub = np.stack(
-        [
-            rng.uniform(10, 25, n),
-            rng.uniform(0, 0.02, n),
-            rng.uniform(0, 0.05, n),
-            rng.uniform(0.5, 8, n),
-            rng.uniform(10, 150, n),
-            rng.uniform(0.3, 10, n),
-        ],
-        axis=-1,
-    )
-    mdl = models.get_model("tanh")
-    u = rng.uniform(-3, 3, (n, 21))
-    got = models.TANH_GRID(pub, u, np.empty(u.shape))
-    ref = mdl.gradient(pub[:, 4:5] + pub[:, 5:6] * u, **mdl._kw(pub))
-    np.testing.assert_allclose(got, ref, rtol=1e-13, atol=1e-15)
-    fast = mdl.derived(pub)
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(models, "TANH_GRID", None)
-        slow = mdl.derived(pub)
-    np.testing.assert_allclose(fast, slow, rtol=1e-12)

@@ -543,34 +543,11 @@ def _tanh_normal_equations(z, t, w, rows, theta, cost, a, g):
                 a[k, v, u] = a[k, u, v]
 
 
-def _tanh_grid_gradient(pub, u, out):
-    """:meth:`SigmoidModel.gradient` of the ``tanh`` model at ``z0 + h u`` of each cast.
-
-    ``pub`` (n, 6) public parameters, ``u`` (n, k) offsets in scales, ``out`` (n, k).
-    The numpy expression of :meth:`ctdkit.analytic.SigmoidProfile.gradient` term by
-    term, compiled (one pass, no temporaries; ``tanh`` from the C library, numpy's
-    within an ulp).
-    """
-    n, k = u.shape
-    for i in range(n):
-        gm, gd, dt, z0, h = pub[i, 1], pub[i, 2], pub[i, 3], pub[i, 4], pub[i, 5]
-        for j in range(k):
-            z = z0 + h * u[i, j]
-            th = np.tanh((z - z0) / h)
-            s = 0.5 * (1 + th)
-            ds = 0.5 * (1 - th * th) / h
-            out[i, j] = (1 - s) * gm + s * gd + ds * (dt + (gd - gm) * z)
-    return out
-
-
 _six_normal_equations_numba = njit(_six_normal_equations)
 _tanh_normal_equations_numba = njit(_tanh_normal_equations)
 #: Compiled :meth:`SixParameterModel.temperature` by cast (``z`` (n, m), ``pub`` (n, 7),
 #: ``out`` (n, m)); None without numba.
 SIX_TEMPERATURE = njit(_six_temperature_rows)
-#: Compiled gradient of the ``tanh`` model on a grid per cast (:meth:`SigmoidModel.derived`'s
-#: search of the maximum; ``pub`` (n, 6), ``u`` (n, k), ``out`` (n, k)); None without numba.
-TANH_GRID = njit(_tanh_grid_gradient)
 #: Fused cost/normal-equation kernels by model (linear loss; numpy path otherwise).
 FUSED = {
     k: f
@@ -687,17 +664,9 @@ class SigmoidModel(ThermoclineModel):
         # refined by a parabola through 3 points
         rows = np.arange(pub.shape[0])
         coarse = np.linspace(-3.0, 3.0, 61)
-        grid = TANH_GRID if self.kind == "tanh" else None
-
-        def gradient(u):  # G at z0 + h u
-            if grid is not None:
-                u = np.broadcast_to(u, (pub.shape[0], u.shape[-1]))
-                return grid(np.ascontiguousarray(pub), u, np.empty(u.shape))
-            return self.gradient(z0 + h * u, **kw)
-
-        k = np.argmax(gradient(coarse), axis=-1)
+        k = np.argmax(self.gradient(z0 + h * coarse, **kw), axis=-1)
         u = coarse[k][:, None] + np.linspace(-0.1, 0.1, 21)
-        g = gradient(u)
+        g = self.gradient(z0 + h * u, **kw)
         k = np.clip(np.argmax(g, axis=-1), 1, u.shape[1] - 2)
         g0, g1, g2 = g[rows, k - 1], g[rows, k], g[rows, k + 1]
         den = g0 - 2 * g1 + g2
