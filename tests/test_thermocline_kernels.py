@@ -161,7 +161,7 @@ def test_small_solver_solves_and_equals_its_python_source(p):
 
 
 @needs_numba
-def test_cholesky_solver_agrees_with_the_elimination_and_falls_back():
+def test_cholesky_solver_agrees_with_the_elimination_and_refuses_an_indefinite_matrix():
     # the damped step's solver: on positive definite systems (J^T W J plus a positive
     # diagonal, as the Levenberg-Marquardt step's) the elimination's solution to rounding;
     # a matrix that is not positive definite is refused (False: the loop then eliminates)
