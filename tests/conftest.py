@@ -54,3 +54,29 @@ def run_cli():
         )
 
     return _run
+
+
+@pytest.fixture
+def tanh_casts():
+    """``make(n, seed)``: seeded tanh thermoclines (scale 1–8 m, drop 2–8 °C, centre 20–150 m)
+    between linear layers on a 1 m grid (0–199 m) with σ = 0.01 °C noise — not the
+    six-parameter model's shape.  Returns ``(z, t)``, ``t`` of shape (n, 200)."""
+    import numpy as np
+
+    from ctdkit.analytic import SigmoidProfile
+
+    def make(n: int, seed: int):
+        rng = np.random.default_rng(seed)
+        z = np.arange(200.0)
+        prof = SigmoidProfile(
+            kind="tanh",
+            z0=rng.uniform(20, 150, n)[:, None],
+            h=rng.uniform(1.0, 8.0, n)[:, None],
+            t0=20.0,
+            delta_t=rng.uniform(2, 8, n)[:, None],
+            g_mixed=rng.uniform(0, 0.01, n)[:, None],
+            g_deep=rng.uniform(0, 0.03, n)[:, None],
+        )
+        return z, prof.temperature(z[None, :]) + rng.normal(0.0, 0.01, (n, z.size))
+
+    return make

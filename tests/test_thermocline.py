@@ -891,29 +891,14 @@ def test_noise_estimate_and_adaptive_restart(shared_data):
     assert auto.rmse == every.rmse
 
 
-def _tanh_casts(n, rng):
-    """Tanh thermoclines between linear layers, 1 m grid, σ = 0.01 °C (not the model's shape)."""
-    z = np.arange(200.0)
-    prof = SigmoidProfile(
-        kind="tanh",
-        z0=rng.uniform(20, 150, n)[:, None],
-        h=rng.uniform(1.0, 8.0, n)[:, None],
-        t0=20.0,
-        delta_t=rng.uniform(2, 8, n)[:, None],
-        g_mixed=rng.uniform(0, 0.01, n)[:, None],
-        g_deep=rng.uniform(0, 0.03, n)[:, None],
-    )
-    return z, prof.temperature(z[None, :]) + rng.normal(0.0, 0.01, (n, z.size))
-
-
-def test_restart_policy_keeps_smooth_casts_of_another_shape_and_rescues_bad_first_fits():
+def test_restart_policy_keeps_smooth_casts_of_another_shape_and_rescues_bad_first_fits(tanh_casts):
     from ctdkit.thermocline.solver import SHAPE, restart_cases
 
     # tanh casts: the six-parameter fit misses the sech² gradient by 1.2-1.8 % of the drop
     # (3-9 noise levels), yet 25 starts find the same optimum: most keep one start
     # (measured 57 of 60), and the peaks are those of every start to 1e-3 m but on one cast
     # (1.0 m apart; 25 starts lower its RMSE by 5 %, 0.063 -> 0.060 °C)
-    z, t = _tanh_casts(60, np.random.default_rng(3))
+    z, t = tanh_casts(60, 3)
     opts = dict(anchor=None, column=False, peak_models=())  # the six-parameter peaks
     one = fit_arrays(z, t, starts=(1.0,), **opts)
     auto = fit_arrays(z, t, **opts)
@@ -947,7 +932,7 @@ def test_restart_policy_keeps_smooth_casts_of_another_shape_and_rescues_bad_firs
     assert fit.rmse[0] < 0.011
 
 
-def test_column_stage_restarts_allow_the_shape_misfit(monkeypatch):
+def test_column_stage_restarts_allow_the_shape_misfit(monkeypatch, tanh_casts):
     import ctdkit.thermocline.batch as batch
 
     # tanh casts: the column fit (peak held in the peak fit's thermocline) misses the sech²
@@ -955,7 +940,7 @@ def test_column_stage_restarts_allow_the_shape_misfit(monkeypatch):
     # (COLUMN_SHAPE None) every column runs its five width pairs (57 column iterations per
     # cast); with the shape's misfit allowed (SHAPE) one start (16), the same optimum
     # (every parameter within 1e-4, measured 7e-5 m)
-    z, t = _tanh_casts(60, np.random.default_rng(4))
+    z, t = tanh_casts(60, 4)
     peak = fit_arrays(z, t, column=False).n_iter
     shape = fit_arrays(z, t)
     monkeypatch.setattr(batch, "COLUMN_SHAPE", None)

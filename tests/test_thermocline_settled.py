@@ -10,37 +10,20 @@ import pytest
 import ctdkit
 import ctdkit.thermocline.batch as batch
 from ctdkit import fit_thermocline
-from ctdkit.analytic import SigmoidProfile
 from ctdkit.thermocline import fit_arrays
 from ctdkit.thermocline.guess import guess_sorted
 from ctdkit.thermocline.models import get_model
 from ctdkit.thermocline.solver import cast_noise, nonlinear_fit, restart_cases
 
 
-def _tanh_casts(n, seed):
-    """Tanh thermoclines (scale 1-8 m) between linear layers, 1 m grid, σ = 0.01 °C."""
-    rng = np.random.default_rng(seed)
-    z = np.arange(200.0)
-    prof = SigmoidProfile(
-        kind="tanh",
-        z0=rng.uniform(20, 150, n)[:, None],
-        h=rng.uniform(1.0, 8.0, n)[:, None],
-        t0=20.0,
-        delta_t=rng.uniform(2, 8, n)[:, None],
-        g_mixed=rng.uniform(0, 0.01, n)[:, None],
-        g_deep=rng.uniform(0, 0.03, n)[:, None],
-    )
-    return z, prof.temperature(z[None, :]) + rng.normal(0.0, 0.01, (n, z.size))
-
-
 @pytest.mark.parametrize("seed", [8, 9])
-def test_settled_casts_skip_the_restarts_and_keep_every_peak(monkeypatch, seed):
+def test_settled_casts_skip_the_restarts_and_keep_every_peak(monkeypatch, seed, tanh_casts):
     # the sigmoid describes these casts to their noise: its peak is reported wherever its
     # AIC beats the six-parameter fit's, with or without that fit's 24 further starts and
     # held refit.  Without them: half the iterations (measured 30 against 61 and 28 against
     # 52 a cast), the same peak on every cast (measured: bit for bit), the same statuses and
     # peak models, the column stage's parameters within 0.02 m (measured 0.014 m, z_bottom)
-    z, t = _tanh_casts(60, seed)
+    z, t = tanh_casts(60, seed)
     fast = fit_arrays(z, t)
     monkeypatch.setattr(batch, "SETTLE", False)
     full = fit_arrays(z, t)
@@ -131,11 +114,11 @@ def test_a_rising_sigmoid_does_not_settle_a_weak_thermocline(monkeypatch):
     np.testing.assert_array_equal(fit.values, fit_arrays(z, t).values)
 
 
-def test_settled_casts_are_restarted_for_their_rmse_only():
+def test_settled_casts_are_restarted_for_their_rmse_only(tanh_casts):
     # the restart rule of a settled cast: its RMSE beyond the noise and the shape's misfit
     # (restart_cases with shape=True and a held peak: the column stage's rule), not its
     # peak's distance from the binned maximum
-    z, t = _tanh_casts(40, 3)
+    z, t = tanh_casts(40, 3)
     six = get_model("six-parameter")
     zz = np.broadcast_to(z, t.shape)
     g = guess_sorted(zz, t, np.full(t.shape[0], z.size))
