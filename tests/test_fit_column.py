@@ -463,6 +463,31 @@ def test_cli_summary_line_and_json_rows_of_a_lake_chain(run_cli, shared_data):
     assert row["n_levels"] >= 8 and row["rmse_column"] < 1.0 and row["z_max_gradient_stderr"] > 0
 
 
+def test_cli_summary_line_puts_the_notes_on_fitted_casts_apart_from_the_failures():
+    from types import SimpleNamespace
+
+    from ctdkit.cli import fit as cli_fit
+
+    # 3 fitted (one peak held, one without a column fit), 1 no thermocline, 1 poor fit
+    status = np.array([0, 6, 0, 2, 5])
+    fit = SimpleNamespace(
+        status=status,
+        success=np.isin(status, (0, 6)),
+        column=np.array([True, True, False, False, False]),
+        model="six-parameter",
+    )
+    assert cli_fit.summary_line(fit) == (
+        "fitted 3 of 5 casts: 1 no thermocline, 1 poor fit (of the 3 fitted: 1 with the peak "
+        "held at the binned maximum; 1 without a column fit, so without layer parameters)"
+    )
+    fit.status, fit.success = np.array([6]), np.array([True])
+    fit.column = np.array([True])
+    assert (
+        cli_fit.summary_line(fit)
+        == "fitted 1 of 1 cast (1 with the peak held at the binned maximum)"
+    )
+
+
 def test_cli_progress_bar_only_on_a_terminal(monkeypatch):
     from ctdkit.cli import fit as cli_fit
 

@@ -67,6 +67,9 @@ def register(sub: Any) -> None:
 def summary_line(fit: ThermoclineFit) -> str:
     """``fitted 156 of 162 casts: 4 poor fit, 2 no thermocline`` (and the held peaks).
 
+    Notes on fitted casts (peaks held at the binned maximum, no column fit) follow
+    in parentheses, ``(of the 156 fitted: ...)`` after a list of failures.
+
     Examples
     --------
     >>> from ctdkit import datasets, fit_thermocline
@@ -89,8 +92,8 @@ def summary_line(fit: ThermoclineFit) -> str:
         notes.append(f"{nocol} without a column fit, so without layer parameters")
     if parts:
         line += ": " + ", ".join(parts)
-    if notes:
-        line += " (" + "; ".join(notes) + ")"
+    if notes:  # about fitted casts: not to be read as a breakdown of the failures before
+        line += f" ({f'of the {ok} fitted: ' if parts else ''}" + "; ".join(notes) + ")"
     return line
 
 
