@@ -124,11 +124,20 @@ def check_choice(value: Any, name: str, choices: Iterable[Any]) -> None:
 def check_positive(value: Any, name: str, *, allow_zero: bool = False) -> float:
     """Return ``value`` as float, raising ``ValueError`` unless it is finite and positive.
 
+    A string or a bool is not a number (``TypeError``): ``float("1")`` and
+    ``float(True)`` would pass a mistyped argument on silently.
+
     Examples
     --------
     >>> check_positive(1.5, "spacing")
     1.5
+    >>> check_positive("1", "delay")
+    Traceback (most recent call last):
+    ...
+    TypeError: delay must be a number; found '1'
     """
+    if isinstance(value, (str, bytes, bool, np.bool_)):
+        raise TypeError(f"{name} must be a number; found {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):

@@ -323,6 +323,13 @@ def test_oracle_errors():
         OracleTracker(f, delay=-1.0)
     with pytest.raises(ValueError, match="speed"):
         OracleTracker(f, speed=0.0)
+    # a string or a bool is not a number (float("60") and float(True) passed them on)
+    with pytest.raises(TypeError, match="delay must be a number; found '60'"):
+        OracleTracker(f, delay="60")
+    with pytest.raises(TypeError, match="speed must be a number; found True"):
+        OracleTracker(f, speed=True)
+    with pytest.raises(ValueError, match="z_top must be shallower than z_bottom"):
+        OracleTracker(f, z_top=30.0, z_bottom=1.0)
     with pytest.raises(RuntimeError, match="call reset"):
         OracleTracker(f).step(0.0, 1.0, 0.0)
     months = field_from_profiles([0.0, 90 * 86400.0], Z, [_step(10), _step(15)])
