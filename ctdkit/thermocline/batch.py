@@ -766,6 +766,36 @@ def settled_casts(fits, g: Guess, t, w) -> np.ndarray | None:
     six-parameter fit's further starts do not run for its peak's distance from the binned
     maximum (only for an RMSE beyond the noise and the shape's misfit,
     :func:`~ctdkit.thermocline.solver.restart_cases`) and its held refit not at all.
+
+    Parameters
+    ----------
+    fits : list of tuple
+        The window fits ``(name, v, e, r, c)`` of :func:`peak_fits`: values, standard
+        errors, RSS [°C²] and convergence per cast.
+    g : Guess
+        The casts' starting guess (its ``noise`` [°C]).
+    t, w : numpy.ndarray
+        Temperatures [°C] and weights of the fit windows, shape ``(n_casts, n_levels)``.
+
+    Returns
+    -------
+    numpy.ndarray of bool or None
+        Shape ``(n_casts,)``: True where a peak model settles the cast; None where the
+        rule is switched off (:data:`SETTLE` False) or there are no peak fits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ctdkit.analytic import SigmoidProfile
+    >>> from ctdkit.thermocline.guess import guess_sorted
+    >>> z = np.broadcast_to(np.arange(100.0), (1, 100))
+    >>> prof = SigmoidProfile(kind="tanh", z0=40.0, h=4.0, t0=20.0, delta_t=5.0, g_deep=0.01)
+    >>> t = prof.temperature(z) + np.random.default_rng(0).normal(0.0, 0.01, z.shape)
+    >>> g, w = guess_sorted(z, t, np.array([100])), np.ones_like(t)
+    >>> lm = dict(loss="linear", f_scale=0.05, max_iter=300, ftol=1e-8, xtol=1e-8)
+    >>> fits = peak_fits(z, t, w, g, np.zeros(1), np.full(1, 99.0), lm)
+    >>> settled_casts(fits, g, t, w).tolist(), settled_casts([], g, t, w)
+    ([True], None)
     """
     if not SETTLE or not fits:
         return None
@@ -987,6 +1017,20 @@ def cold_surface(zs, ts, ws, zlo, ztop, noise):
     the shallowest and lies in the upper half of the layer above
     ``ztop`` (a layer warming with depth all the way to the thermocline, an Arctic
     cast, has no mixed layer to start at, and is left as it is).
+
+    Parameters
+    ----------
+    zs, ts : numpy.ndarray
+        Depths [m] (positive down, increasing along the last axis) and temperatures
+        [°C] of the sorted levels, shape ``(n_casts, n_levels)``.
+    ws : numpy.ndarray
+        Weights of the levels (0: not a level of the cast), the shape of ``zs``.
+    zlo : numpy.ndarray
+        Where each cast's column would start [m], shape ``(n_casts,)``.
+    ztop : numpy.ndarray
+        Top of each cast's thermocline from its peak fit [m], shape ``(n_casts,)``.
+    noise : numpy.ndarray
+        Noise of each cast's temperatures [°C] (NaN: none known), shape ``(n_casts,)``.
 
     Returns
     -------
