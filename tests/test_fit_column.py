@@ -488,6 +488,14 @@ def test_cli_summary_line_puts_the_notes_on_fitted_casts_apart_from_the_failures
     )
 
 
+def test_cli_plot_of_a_file_of_one_cast_along_a_cast_dimension(run_cli, shared_data, tmp_path):
+    # an Argo profile file holds its one cast along N_PROF: --plot needed --cast 0
+    png = tmp_path / "fit.png"
+    proc = run_cli("fit", shared_data / "argo/D2902269_009.nc", "--plot", png)
+    assert proc.returncode == 0, proc.stderr
+    assert png.stat().st_size > 0 and "choose it with --cast" not in proc.stderr
+
+
 def test_cli_progress_bar_only_on_a_terminal(monkeypatch):
     from ctdkit.cli import fit as cli_fit
 

@@ -342,21 +342,25 @@ def load_input(args: argparse.Namespace, *, series: bool = False) -> xr.Dataset:
             )
     else:
         raise ValueError("no input: give FILE or --profile NAME")
-    if args.cast is not None:
-        if "cast" not in ds.dims:
-            if args.cast != 0:
-                raise ValueError(f"--cast {args.cast}: the input has a single cast (use 0)")
-        else:
-            n = ds.sizes["cast"]
-            if not 0 <= args.cast < n:
-                raise ValueError(f"--cast must be in 0…{n - 1}; found {args.cast}")
-            ds = ds.isel(cast=args.cast)
-            for key in ("latitude", "longitude", "start_time", "source_file"):
-                if key in ds.variables and ds[key].ndim == 0:  # per-cast metadata -> attrs
-                    value = ds[key].item()
-                    if value is not None and value == value and value != "":
-                        ds.attrs[key] = value
-                    ds = ds.drop_vars(key)
+    return ds if args.cast is None else select_cast(ds, args.cast)
+
+
+def select_cast(ds: xr.Dataset, cast: int) -> xr.Dataset:
+    """Cast number ``cast`` (``--cast``) of ``ds``, its per-cast metadata as attributes."""
+    if "cast" not in ds.dims:
+        if cast != 0:
+            raise ValueError(f"--cast {cast}: the input has a single cast (use 0)")
+        return ds
+    n = ds.sizes["cast"]
+    if not 0 <= cast < n:
+        raise ValueError(f"--cast must be in 0…{n - 1}; found {cast}")
+    ds = ds.isel(cast=cast)
+    for key in ("latitude", "longitude", "start_time", "source_file"):
+        if key in ds.variables and ds[key].ndim == 0:  # per-cast metadata -> attrs
+            value = ds[key].item()
+            if value is not None and value == value and value != "":
+                ds.attrs[key] = value
+            ds = ds.drop_vars(key)
     return ds
 
 

@@ -16,6 +16,7 @@ from ctdkit.cli._common import (
     check_out,
     emit_json,
     load_input,
+    select_cast,
 )
 from ctdkit.fit import ThermoclineFit, fit_thermocline, fitted_dataset
 from ctdkit.thermocline import MODELS, STATUS_MESSAGES
@@ -133,6 +134,9 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit fit``."""
     check_out(args)
     ds = load_input(args)
+    if args.plot and args.cast is None and ds.sizes.get("cast") == 1:
+        args.cast = 0  # a file of one cast along a cast dimension (an Argo profile): plot it
+        ds = select_cast(ds, 0)
     fit = _fit(ds, args)
     summary = fit.summary()
     if not fit.is_batch and not fit.success:
