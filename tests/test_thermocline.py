@@ -862,6 +862,27 @@ def test_plot_gradient_panel_of_a_dense_cast_shows_1m_bins():
     plt.close("all")
 
 
+def test_plot_keeps_the_levels_left_out_above_a_cold_surface_layer_in_view():
+    # a 4 m soak 1.4 °C colder than the mixed layer: the column starts at 4 m; the axis
+    # was cropped 10 % of the column above it (at 0.7 m), hiding the levels the message
+    # names; now it starts at the surface and draws them as open circles
+    import matplotlib.pyplot as plt
+
+    from ctdkit.plot import plot_thermocline_fit
+
+    z = np.arange(0.0, 40.0, 0.25)
+    t = np.where(z < 4, 25.3 + 0.35 * z, 26.7) - 2 * (1 + np.tanh((z - 16) / 2))
+    t = t + np.random.default_rng(0).normal(0, 0.005, z.size)
+    fit = fit_thermocline(z, t)
+    assert fit.column and fit.depth_range[0] == 4.0 and "left out of the column" in fit.message
+    ax = plot_thermocline_fit(z, t, fit)
+    assert ax[0].get_ylim() == (39.75, 0.0)
+    left = [ln for ln in ax[0].get_lines() if ln.get_marker() == "o"]
+    assert len(left) == 1 and left[0].get_ydata().max() < 4.0 and left[0].get_ydata().size == 16
+    assert "left out of the column" in [t.get_text() for t in ax[1].get_legend().get_texts()]
+    plt.close("all")
+
+
 # ------------------------------------------------------------ starts, restarts, blocks
 def test_noise_estimate_and_adaptive_restart(shared_data):
     from ctdkit.thermocline.rows import noise_level as _noise

@@ -51,7 +51,10 @@ def plot_thermocline_fit(
     describes.  The model is drawn over the depths it was fitted to
     (``fit.depth_range``: the column, or the window of the peak fit), not
     beyond.  The mixed layer, thermocline (``z_top`` … ``z_bottom``) and deep
-    layer are shaded and the depth of the maximum gradient is marked.
+    layer are shaded and the depth of the maximum gradient is marked.  Levels
+    above a column the fit started below (a cold surface layer,
+    :func:`~ctdkit.thermocline.batch.cold_surface`) stay in view, drawn as
+    open circles.
 
     Parameters
     ----------
@@ -100,7 +103,9 @@ def plot_thermocline_fit(
     if fit.success and np.isfinite(dlo) and np.isfinite(dhi):
         mlo, mhi = max(dlo, zlo), min(dhi, zhi)
         pad = 0.1 * (mhi - mlo)
-        zlo, zhi = max(zlo, mlo - pad), min(zhi, mhi + pad)
+        # a column fit describes the cast from its top: levels it left out above it (a
+        # cold surface layer, named in the message) stay in view; a peak window is cropped
+        zlo, zhi = (zlo if fit.column else max(zlo, mlo - pad)), min(zhi, mhi + pad)
     else:
         mlo, mhi = zlo, zhi
     keep = (z >= zlo) & (z <= zhi)
@@ -115,6 +120,9 @@ def plot_thermocline_fit(
         if np.isfinite(zm):
             ax.axhline(zm, color="crimson", lw=1, ls="--", label="max gradient")
     ax_t.plot(t, z, ".", ms=3, color="0.3", label="data")
+    left = None
+    if fit.success and fit.column and (z < mlo).any():
+        (left,) = ax_t.plot(t[z < mlo], z[z < mlo], "o", ms=4, mfc="none", color="0.3")
     if z.size > 1:
         gz, g, glabel = _data_gradient(z, t)
         ax_g.plot(g, gz, ".", ms=3, color="0.3", label=glabel)
@@ -137,7 +145,11 @@ def plot_thermocline_fit(
             lo, hi = min(lo, np.nanmin(gm)), max(hi, np.nanmax(gm))
         pad = 0.08 * max(hi - lo, 1e-3)
         ax_g.set_xlim(lo - pad, hi + pad)
-    ax_g.legend(loc="lower right", fontsize="small")
+    handles, labels = ax_g.get_legend_handles_labels()
+    if left is not None:  # the levels left out of the column: in the temperature panel
+        handles.append(left)
+        labels.append("left out of the column")
+    ax_g.legend(handles, labels, loc="lower right", fontsize="small")
     if fit.success:
         msg = f"RMSE {fit.rmse:.3f} °C over {fit.n} levels"
         if np.isfinite(fit.rmse_column):
