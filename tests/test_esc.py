@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -579,6 +580,18 @@ def test_cli_replay_mission_noise_default_bottom(cli, shared_data, tmp_path):
         assert ds.attrs["config_a1"] == 0.1 and ds.attrs["config_k_zeta"] == 3.0  # §7.3
         assert ds.attrs["config_noise"] == 0.005
         assert (ds["state"].values == STATE_CODES["profiling"]).any()
+
+
+def test_cli_replay_prints_the_default_start_depth(cli):
+    # the text said "start default": the depth where the ESC began is printed instead
+    status, out, err = cli("replay", "--profile", "gaussian", "--duration", "50", "--dt", "0.01")
+    assert status == 0, err
+    assert "start 0.68 m (default)," in out  # the esc mission starts at z_top (0.675 m)
+    args = ("--mission", "profiles-surface-esc", "--duration", "1500", "--dt", "0.01")
+    status, out, err = cli("replay", "--profile", "gaussian", *args)
+    start = re.search(r"start ([0-9.]+) m \(default\)", out)
+    assert status == 0 and start, out
+    assert 5.0 < float(start.group(1)) < 25.0  # after the profile, nearer the 15 m peak
 
 
 @pytest.mark.parametrize(
