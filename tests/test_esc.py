@@ -582,6 +582,15 @@ def test_cli_replay_mission_noise_default_bottom(cli, shared_data, tmp_path):
         assert (ds["state"].values == STATE_CODES["profiling"]).any()
 
 
+def test_cli_replay_of_a_file_of_several_casts_says_which_cast(cli, shared_data):
+    # a 200-day chain replayed its first day (no thermocline: 0.31 °C) without a word
+    chain = shared_data / "lake/Sparkling.daily.wtr"
+    status, _, err = cli("compare", chain, "--duration", "20", "--dt", "0.01", "--trackers", "esc")
+    assert status == 0 and "200 casts in Sparkling.daily.wtr: cast 0 replayed" in err, err
+    status, _, err = cli("replay", chain, "--cast", "120", "--duration", "20", "--dt", "0.01")
+    assert status == 0 and "casts in" not in err, err
+
+
 def test_cli_replay_prints_the_default_start_depth(cli):
     # the text said "start default": the depth where the ESC began is printed instead
     status, out, err = cli("replay", "--profile", "gaussian", "--duration", "50", "--dt", "0.01")

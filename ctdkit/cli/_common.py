@@ -413,6 +413,14 @@ def recorded_field(ds: xr.Dataset, args: argparse.Namespace) -> tuple[Any, Any]:
     from ctdkit.esc import field_from_dataset
     from ctdkit.esc.recorded import recorded_config
 
+    n = ds.sizes.get("cast", 1)
+    if n > 1 and not args.time_varying:  # field_from_dataset takes the first: say so
+        name = Path(str(ds.attrs.get("source_file", "the input"))).name
+        print(
+            f"ctdkit {args.command}: {n} casts in {name}: "
+            "cast 0 replayed (--cast N chooses one, --time-varying replays all as T(z, t))",
+            file=sys.stderr,
+        )
     field = field_from_dataset(ds, leg=args.leg, time_varying=args.time_varying)
     changes = {f: getattr(args, f) for f in ESC_OPTIONS if getattr(args, f, None) is not None}
     return field, recorded_config(field, **changes)
