@@ -591,6 +591,22 @@ def test_cli_replay_of_a_file_of_several_casts_says_which_cast(cli, shared_data)
     assert status == 0 and "casts in" not in err, err
 
 
+def test_compare_plot_names_the_field_and_its_replay_time(shared_data):
+    # a 200-day chain replayed in a day (×199): the axis said "time [s]", untitled field
+    import matplotlib.pyplot as plt
+
+    from ctdkit.io import read
+    from ctdkit.plot import plot_tracks
+    from ctdkit.trackers import compare
+
+    field = field_from_dataset(read(shared_data / "lake/Sparkling.daily.wtr"), time_varying=True)
+    c = compare(field, ["esc"], ESCConfig(dt=0.05), duration=30.0)
+    ax = plot_tracks(c)
+    assert ax.get_xlabel() == "replay time [s]"
+    assert ax.get_title() == "vehicle depth: Sparkling.daily.wtr (×199 faster)"
+    plt.close("all")
+
+
 def test_cli_replay_prints_the_default_start_depth(cli):
     # the text said "start default": the depth where the ESC began is printed instead
     status, out, err = cli("replay", "--profile", "gaussian", "--duration", "50", "--dt", "0.01")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from typing import Any
 
@@ -31,8 +32,8 @@ def plot_tracks(results: Any, ax: Any = None, *, variable: str = "z") -> Any:
     >>> from ctdkit.trackers import compare
     >>> c = compare("gaussian", ["esc-newton"], ESCConfig(dt=0.01), duration=60)
     >>> ax = plot_tracks(c)
-    >>> ax.get_ylabel()
-    'depth [m]'
+    >>> ax.get_ylabel(), ax.get_xlabel(), ax.get_title()
+    ('depth [m]', 'replay time [s]', 'vehicle depth: gaussian')
     """
     import matplotlib.pyplot as plt
 
@@ -49,10 +50,14 @@ def plot_tracks(results: Any, ax: Any = None, *, variable: str = "z") -> Any:
         truth = s
     if truth is not None:
         ax.plot(truth["time"], truth["z_true"], "k--", lw=1.2, label="max-gradient depth")
-    ax.set_xlabel("time [s]")
+    # replay time: a recorded T(z, t) longer than a day runs faster than recorded, which
+    # the field's name says ("… (×199 faster)"); the title names the field
+    ax.set_xlabel("replay time [s]")
     ax.set_ylabel("depth [m]")
     if not ax.yaxis_inverted():
         ax.invert_yaxis()
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize="small")
-    ax.set_title({"z": "vehicle depth", "estimate": "estimate", "zref": "reference"}[variable])
+    title = {"z": "vehicle depth", "estimate": "estimate", "zref": "reference"}[variable]
+    field = truth.attrs.get("field") if truth is not None else None
+    ax.set_title(f"{title}: {os.path.basename(str(field))}" if field else title)
     return ax
