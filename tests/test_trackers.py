@@ -228,6 +228,7 @@ def test_band_reprofiles_periodically_and_when_lost():
         (AverageGradientBandTracker, {"reprofile_period": 0}, "reprofile_period must be"),
         (AverageGradientBandTracker, {"bin_size": "a"}, "bin_size must be a number"),
         (RescanESC, {"backoff": "2"}, "backoff must be a number"),
+        (RescanESC, {"backoff": 2.0}, "backoff=2.0 needs a timer to back off: give every"),
         (NewtonESC, {"a2": 20.0}, "a2 must be less than half the depth range"),
         (NewtonESC, {"k_newton": 0}, "k_newton must be finite and > 0"),
         (ProfiledNewtonESC, {"tolerance": 0}, "tolerance must be finite and > 0"),

@@ -189,6 +189,7 @@ def test_compiled_rescan_on_a_fading_step(fading, options, rescans):
 def test_compiled_rescan_any_parameters(
     fading, fraction, memory, settle, every, backoff, search_range, rescan_range, start
 ):
+    backoff = backoff if every is not None else 1.0  # no timer: nothing to back off
     options = {"fraction": fraction, "memory": memory, "settle": settle, "every": every,
                "backoff": backoff}  # fmt: skip
     ranges = {"search_range": search_range, "rescan_range": rescan_range}

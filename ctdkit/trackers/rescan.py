@@ -52,9 +52,9 @@ class RescanESC(Tracker):
         After a re-scan that hands over within 1 m of the estimate it left
         (the same peak), the timer's interval grows by this factor; a re-scan
         that moves the estimate farther resets it to ``every``.  1: a fixed
-        timer.  A steady peak is then re-scanned ever less often (``every``,
-        then 2×, 4×, … with 2) while a field that keeps moving is re-scanned
-        every ``every`` seconds.
+        timer; another value needs ``every``.  A steady peak is then re-scanned
+        ever less often (``every``, then 2×, 4×, … with 2) while a field that
+        keeps moving is re-scanned every ``every`` seconds.
     search_range : float or None, default 6
         Half-height of the *first* traverse about the start depth [m] (the
         ``esc-scan`` start); None: the full range between the limits.
@@ -120,6 +120,11 @@ class RescanESC(Tracker):
         self.backoff = check_positive(backoff, "backoff")
         if self.backoff < 1.0:
             raise ValueError(f"backoff must be >= 1; found {backoff!r}")
+        if self.backoff != 1.0 and self.every is None:
+            raise ValueError(
+                f"backoff={backoff!r} needs a timer to back off: give every (the re-scan "
+                "interval [s]) too"
+            )
         common = {"speed": speed, "z_top": z_top, "z_bottom": z_bottom, **newton}
         self.first = ProfiledNewtonESC(search_range=search_range, **common)
         self.again = ProfiledNewtonESC(search_range=rescan_range, **common)
