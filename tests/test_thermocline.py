@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -18,6 +19,7 @@ from ctdkit.exceptions import CtdkitError
 from ctdkit.fit import JSON_KEYS, ThermoclineFit, fitted_dataset
 from ctdkit.thermocline import MODELS, cubic_max_gradient, fit_arrays, initial_guess
 from ctdkit.thermocline.api import JSON_EXTRA
+from ctdkit.thermocline.batch import status_messages
 
 SIX = MODELS["six-parameter"]
 
@@ -602,7 +604,12 @@ def test_a_gradient_that_does_not_peak_is_no_thermocline_peak():
     z = np.arange(0.0, 80.0, 0.5)
     fit = fit_arrays(z, 20.0 - 0.002 * z**2, min_delta_t=0.1)
     assert fit.status[0] == 4 and np.isnan(fit.values[0]).all()
-    assert "does not peak there" in ctdkit.thermocline.STATUS_MESSAGES[4]
+    assert "does not peak there" in status_messages(fit)[0]
+    # each model's message gives its own reason (a tanh fit was told of the six-parameter
+    # gradient and of the quadratic's)
+    msg = status_messages(replace(fit, model="tanh"))[0]
+    assert msg == "no maximum gradient inside the thermocline: the fitted peak lies outside " \
+        "[z_top, z_bottom]"  # fmt: skip
 
 
 def test_casts_without_levels_have_too_few_points():

@@ -43,6 +43,7 @@ __all__ = [
     "PEAK_MODELS",
     "PEAK_STAGE",
     "SETTLE",
+    "NO_PEAK_REASONS",
     "STATUS_MESSAGES",
     "SUCCESS_CODES",
     "BatchFit",
@@ -68,10 +69,7 @@ STATUS_MESSAGES = {
     "below min_delta_t={min_delta_t} °C",
     3: "did not converge: no downhill step left at damping >= 1e12 (a stall, not a verified "
     "minimum) or {max_iter} iterations used",
-    4: "no maximum gradient inside the thermocline: the fitted peak lies outside "
-    "[z_top, z_bottom], the six-parameter gradient does not peak there (max_gradient "
-    "not above both gradient_above and gradient_below) or the quadratic gradient has "
-    "no maximum (a <= 0)",
+    4: "no maximum gradient inside the thermocline: {no_peak}",
     5: "poor fit: RMSE {rmse:.3g} °C exceeds max_rmse={max_rmse} °C (the model does not "
     "describe this cast; too coarse or stepped?)",
     6: "converged with the peak held at the binned gradient maximum (within one bin): "
@@ -83,6 +81,18 @@ _OK, _FEW, _FLAT, _NOCONV, _NOPEAK, _POOR, _HELD = 0, 1, 2, 3, 4, 5, 6
 _SKIPPED = -1
 #: Status codes that count as a successful fit.
 SUCCESS_CODES = (_OK, _HELD)
+
+
+#: The reason of status 4 (no peak) by model: what :func:`~ctdkit.thermocline.solver.has_peak`
+#: (and the cubic's maximum) checks for it; other models check the first clause only.
+NO_PEAK_REASONS = {
+    "six-parameter": "the fitted peak lies outside [z_top, z_bottom] or the six-parameter "
+    "gradient does not peak there (max_gradient not above both gradient_above and "
+    "gradient_below)",
+    "three-parameter": "the fitted peak lies outside [z_top, z_bottom] or the quadratic "
+    "gradient has no maximum (a <= 0)",
+}
+_NO_PEAK_WINDOW = "the fitted peak lies outside [z_top, z_bottom]"
 
 
 #: Note appended to the message of a cast whose column stage ran (``{…}`` filled in).
@@ -120,6 +130,7 @@ def status_messages(fit: BatchFit) -> np.ndarray:
             max_iter=o.get("max_iter"),
             rmse=float(fit.rmse[i]),
             max_rmse=o.get("max_rmse"),
+            no_peak=NO_PEAK_REASONS.get(mdl.name, _NO_PEAK_WINDOW),
         )
         if cs == _OK:
             gone = [k for j, k in enumerate(fit.names) if k in LAYER_PARAMS and bad[i, j]]
