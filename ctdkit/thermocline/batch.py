@@ -796,15 +796,17 @@ def settled_casts(fits, g: Guess, t, w) -> np.ndarray | None:
 
     Examples
     --------
+    A tanh thermocline at 40 m with σ = 0.01 °C noise, which the tanh model fits to
+    its noise:
+
     >>> import numpy as np
-    >>> from ctdkit.analytic import SigmoidProfile
     >>> from ctdkit.thermocline.guess import guess_sorted
-    >>> z = np.broadcast_to(np.arange(100.0), (1, 100))
-    >>> prof = SigmoidProfile(kind="tanh", z0=40.0, h=4.0, t0=20.0, delta_t=5.0, g_deep=0.01)
-    >>> t = prof.temperature(z) + np.random.default_rng(0).normal(0.0, 0.01, z.shape)
-    >>> g, w = guess_sorted(z, t, np.array([100])), np.ones_like(t)
     >>> lm = dict(loss="linear", f_scale=0.05, max_iter=300, ftol=1e-8, xtol=1e-8)
-    >>> fits = peak_fits(z, t, w, g, np.zeros(1), np.full(1, 99.0), lm)
+    >>> z = np.arange(100.0)[None, :]
+    >>> t = 20 - 2.5 * (1 + np.tanh((z - 40) / 4)) - 0.01 * z
+    >>> t = t + np.random.default_rng(0).normal(0.0, 0.01, z.shape)
+    >>> w, g = np.ones_like(t), guess_sorted(z, t, np.array([100]))
+    >>> fits = peak_fits(z, t, w, g, np.zeros(1), np.full(1, 99.0), lm, ("tanh",))
     >>> settled_casts(fits, g, t, w).tolist(), settled_casts([], g, t, w)
     ([True], None)
     """
