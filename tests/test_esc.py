@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -579,6 +580,43 @@ def test_cli_replay_mission_noise_default_bottom(cli, shared_data, tmp_path):
         assert ds.attrs["config_a1"] == 0.1 and ds.attrs["config_k_zeta"] == 3.0  # §7.3
         assert ds.attrs["config_noise"] == 0.005
         assert (ds["state"].values == STATE_CODES["profiling"]).any()
+
+
+def test_cli_replay_of_a_file_of_several_casts_says_which_cast(cli, shared_data):
+    # a 200-day chain replayed its first day (no thermocline: 0.31 °C) without a word
+    chain = shared_data / "lake/Sparkling.daily.wtr"
+    status, _, err = cli("compare", chain, "--duration", "20", "--dt", "0.01", "--trackers", "esc")
+    assert status == 0 and "200 casts in Sparkling.daily.wtr: cast 0 replayed" in err, err
+    status, _, err = cli("replay", chain, "--cast", "120", "--duration", "20", "--dt", "0.01")
+    assert status == 0 and "casts in" not in err, err
+
+
+def test_compare_plot_names_the_field_and_its_replay_time(shared_data):
+    # a 200-day chain replayed in a day (×199): the axis said "time [s]", untitled field
+    import matplotlib.pyplot as plt
+
+    from ctdkit.io import read
+    from ctdkit.plot import plot_tracks
+    from ctdkit.trackers import compare
+
+    field = field_from_dataset(read(shared_data / "lake/Sparkling.daily.wtr"), time_varying=True)
+    c = compare(field, ["esc"], ESCConfig(dt=0.05), duration=30.0)
+    ax = plot_tracks(c)
+    assert ax.get_xlabel() == "replay time [s]"
+    assert ax.get_title() == "vehicle depth: Sparkling.daily.wtr (×199 faster)"
+    plt.close("all")
+
+
+def test_cli_replay_prints_the_default_start_depth(cli):
+    # the text said "start default": the depth where the ESC began is printed instead
+    status, out, err = cli("replay", "--profile", "gaussian", "--duration", "50", "--dt", "0.01")
+    assert status == 0, err
+    assert "start 0.68 m (default)," in out  # the esc mission starts at z_top (0.675 m)
+    args = ("--mission", "profiles-surface-esc", "--duration", "1500", "--dt", "0.01")
+    status, out, err = cli("replay", "--profile", "gaussian", *args)
+    start = re.search(r"start ([0-9.]+) m \(default\)", out)
+    assert status == 0 and start, out
+    assert 5.0 < float(start.group(1)) < 25.0  # after the profile, nearer the 15 m peak
 
 
 @pytest.mark.parametrize(

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -18,6 +19,7 @@ from ctdkit.exceptions import CtdkitError
 from ctdkit.fit import JSON_KEYS, ThermoclineFit, fitted_dataset
 from ctdkit.thermocline import MODELS, cubic_max_gradient, fit_arrays, initial_guess
 from ctdkit.thermocline.api import JSON_EXTRA
+from ctdkit.thermocline.batch import status_messages
 
 SIX = MODELS["six-parameter"]
 
@@ -602,7 +604,12 @@ def test_a_gradient_that_does_not_peak_is_no_thermocline_peak():
     z = np.arange(0.0, 80.0, 0.5)
     fit = fit_arrays(z, 20.0 - 0.002 * z**2, min_delta_t=0.1)
     assert fit.status[0] == 4 and np.isnan(fit.values[0]).all()
-    assert "does not peak there" in ctdkit.thermocline.STATUS_MESSAGES[4]
+    assert "does not peak there" in status_messages(fit)[0]
+    # each model's message gives its own reason (a tanh fit was told of the six-parameter
+    # gradient and of the quadratic's)
+    msg = status_messages(replace(fit, model="tanh"))[0]
+    assert msg == "no maximum gradient inside the thermocline: the fitted peak lies outside " \
+        "[z_top, z_bottom]"  # fmt: skip
 
 
 def test_casts_without_levels_have_too_few_points():
@@ -859,6 +866,27 @@ def test_plot_gradient_panel_of_a_dense_cast_shows_1m_bins():
     assert 0.2 < hi < 0.25 and -0.05 < lo < 0.0, (lo, hi)
     labels = [ln.get_label() for ln in axes[1].get_lines()]
     assert "data, 1 m bins" in labels
+    plt.close("all")
+
+
+def test_plot_keeps_the_levels_left_out_above_a_cold_surface_layer_in_view():
+    # a 4 m soak 1.4 °C colder than the mixed layer: the column starts at 4 m; the axis
+    # was cropped 10 % of the column above it (at 0.7 m), hiding the levels the message
+    # names; now it starts at the surface and draws them as open circles
+    import matplotlib.pyplot as plt
+
+    from ctdkit.plot import plot_thermocline_fit
+
+    z = np.arange(0.0, 40.0, 0.25)
+    t = np.where(z < 4, 25.3 + 0.35 * z, 26.7) - 2 * (1 + np.tanh((z - 16) / 2))
+    t = t + np.random.default_rng(0).normal(0, 0.005, z.size)
+    fit = fit_thermocline(z, t)
+    assert fit.column and fit.depth_range[0] == 4.0 and "left out of the column" in fit.message
+    ax = plot_thermocline_fit(z, t, fit)
+    assert ax[0].get_ylim() == (39.75, 0.0)
+    left = [ln for ln in ax[0].get_lines() if ln.get_marker() == "o"]
+    assert len(left) == 1 and left[0].get_ydata().max() < 4.0 and left[0].get_ydata().size == 16
+    assert "left out of the column" in [t.get_text() for t in ax[1].get_legend().get_texts()]
     plt.close("all")
 
 

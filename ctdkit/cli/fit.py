@@ -16,6 +16,7 @@ from ctdkit.cli._common import (
     check_out,
     emit_json,
     load_input,
+    select_cast,
 )
 from ctdkit.fit import ThermoclineFit, fit_thermocline, fitted_dataset
 from ctdkit.thermocline import MODELS, STATUS_MESSAGES
@@ -67,6 +68,9 @@ def register(sub: Any) -> None:
 def summary_line(fit: ThermoclineFit) -> str:
     """``fitted 156 of 162 casts: 4 poor fit, 2 no thermocline`` (and the held peaks).
 
+    Notes on fitted casts (peaks held at the binned maximum, no column fit) follow
+    in parentheses, ``(of the 156 fitted: ...)`` after a list of failures.
+
     Examples
     --------
     >>> from ctdkit import datasets, fit_thermocline
@@ -89,8 +93,8 @@ def summary_line(fit: ThermoclineFit) -> str:
         notes.append(f"{nocol} without a column fit, so without layer parameters")
     if parts:
         line += ": " + ", ".join(parts)
-    if notes:
-        line += " (" + "; ".join(notes) + ")"
+    if notes:  # about fitted casts: not to be read as a breakdown of the failures before
+        line += f" ({f'of the {ok} fitted: ' if parts else ''}" + "; ".join(notes) + ")"
     return line
 
 
@@ -130,6 +134,9 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ctdkit fit``."""
     check_out(args)
     ds = load_input(args)
+    if args.plot and args.cast is None and ds.sizes.get("cast") == 1:
+        args.cast = 0  # a file of one cast along a cast dimension (an Argo profile): plot it
+        ds = select_cast(ds, 0)
     fit = _fit(ds, args)
     summary = fit.summary()
     if not fit.is_batch and not fit.success:

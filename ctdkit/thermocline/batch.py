@@ -43,6 +43,7 @@ __all__ = [
     "PEAK_MODELS",
     "PEAK_STAGE",
     "SETTLE",
+    "NO_PEAK_REASONS",
     "STATUS_MESSAGES",
     "SUCCESS_CODES",
     "BatchFit",
@@ -68,10 +69,7 @@ STATUS_MESSAGES = {
     "below min_delta_t={min_delta_t} °C",
     3: "did not converge: no downhill step left at damping >= 1e12 (a stall, not a verified "
     "minimum) or {max_iter} iterations used",
-    4: "no maximum gradient inside the thermocline: the fitted peak lies outside "
-    "[z_top, z_bottom], the six-parameter gradient does not peak there (max_gradient "
-    "not above both gradient_above and gradient_below) or the quadratic gradient has "
-    "no maximum (a <= 0)",
+    4: "no maximum gradient inside the thermocline: {no_peak}",
     5: "poor fit: RMSE {rmse:.3g} °C exceeds max_rmse={max_rmse} °C (the model does not "
     "describe this cast; too coarse or stepped?)",
     6: "converged with the peak held at the binned gradient maximum (within one bin): "
@@ -83,6 +81,18 @@ _OK, _FEW, _FLAT, _NOCONV, _NOPEAK, _POOR, _HELD = 0, 1, 2, 3, 4, 5, 6
 _SKIPPED = -1
 #: Status codes that count as a successful fit.
 SUCCESS_CODES = (_OK, _HELD)
+
+
+#: The reason of status 4 (no peak) by model: what :func:`~ctdkit.thermocline.solver.has_peak`
+#: (and the cubic's maximum) checks for it; other models check the first clause only.
+NO_PEAK_REASONS = {
+    "six-parameter": "the fitted peak lies outside [z_top, z_bottom] or the six-parameter "
+    "gradient does not peak there (max_gradient not above both gradient_above and "
+    "gradient_below)",
+    "three-parameter": "the fitted peak lies outside [z_top, z_bottom] or the quadratic "
+    "gradient has no maximum (a <= 0)",
+}
+_NO_PEAK_WINDOW = "the fitted peak lies outside [z_top, z_bottom]"
 
 
 #: Note appended to the message of a cast whose column stage ran (``{…}`` filled in).
@@ -120,6 +130,7 @@ def status_messages(fit: BatchFit) -> np.ndarray:
             max_iter=o.get("max_iter"),
             rmse=float(fit.rmse[i]),
             max_rmse=o.get("max_rmse"),
+            no_peak=NO_PEAK_REASONS.get(mdl.name, _NO_PEAK_WINDOW),
         )
         if cs == _OK:
             gone = [k for j, k in enumerate(fit.names) if k in LAYER_PARAMS and bad[i, j]]
@@ -766,6 +777,38 @@ def settled_casts(fits, g: Guess, t, w) -> np.ndarray | None:
     six-parameter fit's further starts do not run for its peak's distance from the binned
     maximum (only for an RMSE beyond the noise and the shape's misfit,
     :func:`~ctdkit.thermocline.solver.restart_cases`) and its held refit not at all.
+
+    Parameters
+    ----------
+    fits : list of tuple
+        The window fits ``(name, v, e, r, c)`` of :func:`peak_fits`: values, standard
+        errors, RSS [°C²] and convergence per cast.
+    g : Guess
+        The casts' starting guess (its ``noise`` [°C]).
+    t, w : numpy.ndarray
+        Temperatures [°C] and weights of the fit windows, shape ``(n_casts, n_levels)``.
+
+    Returns
+    -------
+    numpy.ndarray of bool or None
+        Shape ``(n_casts,)``: True where a peak model settles the cast; None where the
+        rule is switched off (:data:`SETTLE` False) or there are no peak fits.
+
+    Examples
+    --------
+    A tanh thermocline at 40 m with σ = 0.01 °C noise, which the tanh model fits to
+    its noise:
+
+    >>> import numpy as np
+    >>> from ctdkit.thermocline.guess import guess_sorted
+    >>> lm = dict(loss="linear", f_scale=0.05, max_iter=300, ftol=1e-8, xtol=1e-8)
+    >>> z = np.arange(100.0)[None, :]
+    >>> t = 20 - 2.5 * (1 + np.tanh((z - 40) / 4)) - 0.01 * z
+    >>> t = t + np.random.default_rng(0).normal(0.0, 0.01, z.shape)
+    >>> w, g = np.ones_like(t), guess_sorted(z, t, np.array([100]))
+    >>> fits = peak_fits(z, t, w, g, np.zeros(1), np.full(1, 99.0), lm, ("tanh",))
+    >>> settled_casts(fits, g, t, w).tolist(), settled_casts([], g, t, w)
+    ([True], None)
     """
     if not SETTLE or not fits:
         return None
@@ -987,6 +1030,20 @@ def cold_surface(zs, ts, ws, zlo, ztop, noise):
     the shallowest and lies in the upper half of the layer above
     ``ztop`` (a layer warming with depth all the way to the thermocline, an Arctic
     cast, has no mixed layer to start at, and is left as it is).
+
+    Parameters
+    ----------
+    zs, ts : numpy.ndarray
+        Depths [m] (positive down, increasing along the last axis) and temperatures
+        [°C] of the sorted levels, shape ``(n_casts, n_levels)``.
+    ws : numpy.ndarray
+        Weights of the levels (0: not a level of the cast), the shape of ``zs``.
+    zlo : numpy.ndarray
+        Where each cast's column would start [m], shape ``(n_casts,)``.
+    ztop : numpy.ndarray
+        Top of each cast's thermocline from its peak fit [m], shape ``(n_casts,)``.
+    noise : numpy.ndarray
+        Noise of each cast's temperatures [°C] (NaN: none known), shape ``(n_casts,)``.
 
     Returns
     -------
