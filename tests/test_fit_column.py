@@ -146,7 +146,10 @@ def test_a_layer_beyond_the_levels_is_not_reported():
     assert np.isfinite(fit.model_params["gradient_below"])
     assert p["surface_temperature"] == pytest.approx(20.0, abs=0.05)
     assert abs(p["gradient_above"]) < 0.01
-    assert "gradient_below not reported (no level in that layer" in fit.message
+    assert (
+        "gradient_below not reported (fewer than 2 levels of the column in that layer"
+        in fit.message
+    )
     # a whole cast of the same thermocline reports it (the test above: 0.02 °C/m)
     z = np.arange(0.0, 80.0, 0.25)
     whole = fit_thermocline(z, t.temperature(z))
@@ -514,3 +517,41 @@ def test_cli_progress_bar_only_on_a_terminal(monkeypatch):
     )
     assert chunked.cast.tolist() == whole.cast.tolist()
     assert cli_fit.summary_line(whole) == "fitted 12 of 12 casts"
+
+
+def test_a_mixed_layer_of_one_level_reports_no_layer_parameters(monkeypatch):
+    # an Argo-like cast: one level (5 m) in a 20 m mixed layer over a sharp logistic
+    # thermocline at 25 m.  The column's mixed-layer line passes through one level: its
+    # gradient and the surface temperature are not determined (on real 10 dbar Argo
+    # profiles their standard errors were 1e5-1e8), so they are NaN with a note; a
+    # second level (15 m) determines them (20.08 °C, 0.012 °C/m measured against 20 and 0)
+    import ctdkit.thermocline.batch as batch
+
+    prof = SigmoidProfile(
+        kind="logistic", z0=25.0, h=2.0, t0=20.0, g_mixed=0.0, g_deep=0.01, delta_t=6.0
+    )
+    one, two = (
+        np.r_[5.0, np.arange(20.0, 120.0, 2.0)],
+        np.r_[5.0, 15.0, np.arange(20.0, 120.0, 2.0)],
+    )
+    noise = np.random.default_rng(1).normal
+
+    fit = fit_thermocline(one, prof.temperature(one) + noise(0, 0.01, one.size))
+    assert fit.success and fit.column
+    assert np.isnan(fit.params["surface_temperature"]) and np.isnan(fit.params["gradient_above"])
+    assert np.isnan(fit.stderr["surface_temperature"])
+    assert "surface_temperature, gradient_above not reported (fewer than 2 levels" in fit.message
+    assert fit.params["z_max_gradient"] == pytest.approx(25.0, abs=0.1)
+    assert np.isfinite(fit.params["gradient_below"])
+    monkeypatch.setattr(batch, "LAYER_LEVELS", 1)  # the rule before: one level was enough
+    assert np.isfinite(
+        fit_thermocline(one, prof.temperature(one) + noise(0, 0.01, one.size)).params[
+            "surface_temperature"
+        ]
+    )
+    monkeypatch.undo()
+
+    rng = np.random.default_rng(1)
+    fit = fit_thermocline(two, prof.temperature(two) + rng.normal(0, 0.01, two.size))
+    assert fit.params["surface_temperature"] == pytest.approx(20.0, abs=0.15)
+    assert abs(fit.params["gradient_above"]) < 0.03

@@ -37,6 +37,8 @@ __all__ = [
     "COLD_SURFACE",
     "COLUMN_NOTES",
     "COLUMN_SHAPE",
+    "LAYER_EXTENT",
+    "LAYER_LEVELS",
     "LAYER_PARAMS",
     "MAX_RMSE",
     "AIC_TIE",
@@ -136,8 +138,8 @@ def status_messages(fit: BatchFit) -> np.ndarray:
             gone = [k for j, k in enumerate(fit.names) if k in LAYER_PARAMS and bad[i, j]]
             if gone:
                 msg += (
-                    f"; the levels end inside the thermocline: {', '.join(gone)} not "
-                    "reported (no level in that layer: extrapolated, not measured)"
+                    f"; {', '.join(gone)} not reported (fewer than {LAYER_LEVELS} levels of "
+                    "the column in that layer: extrapolated, not measured)"
                 )
         if cs == _OK and np.isfinite(fit.cold_surface[i]):
             msg += (
@@ -910,6 +912,15 @@ LAYER_PARAMS = (
     "gradient_mixed",
     "gradient_deep",
 )
+#: Least number of levels [count] a layer thicker than :data:`LAYER_EXTENT` needs in the
+#: column fit for its parameters to be reported (none is never enough): with one level
+#: (an Argo profile's 10 m levels over a thin mixed layer) its gradient, and so the
+#: surface temperature, are extrapolations with standard errors of 10⁵–10⁸ (NaN and a
+#: note instead).
+LAYER_LEVELS = 2
+#: Thickness [m] of a layer below which one level is enough (:data:`LAYER_LEVELS`): a mixed
+#: layer of zero thickness (``z_top`` at the surface) has nothing to extrapolate.
+LAYER_EXTENT = 1.0
 #: The layer parameters of the mixed layer (above ``z_top``); the others are the deep layer's.
 _ABOVE = ("surface_temperature", "gradient_above", "gradient_mixed")
 
@@ -1143,9 +1154,10 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     the cast goes deeper, the column is extended (to :data:`COLUMN_SPAN` of the column
     fit's own thicknesses below its bottom, and at least :data:`COLUMN_PAD` m below the
     last column) and refitted, up to :data:`COLUMN_EXTEND` times; a longer column that
-    no longer fits (status not 0) keeps the shorter one.  A layer that holds no level
-    (the column's ``z_bottom`` below its deepest level, or ``z_top`` above its
-    shallowest) reports no parameters.
+    no longer fits (status not 0) keeps the shorter one.  A layer that holds no level of
+    the column (its ``z_bottom`` below its deepest level, or ``z_top`` above its
+    shallowest), or fewer than :data:`LAYER_LEVELS` over more than :data:`LAYER_EXTENT`,
+    reports no parameters.
     Where the column fit succeeds its parameters replace those of the peak fit except
     :data:`PEAK_STAGE`.
     """
@@ -1221,10 +1233,23 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     bad = rows[~good]
     out["values"][np.ix_(bad, layer)] = np.nan
     out["stderr"][np.ix_(bad, layer)] = np.nan
-    # a layer beyond the levels fitted (the cast ends inside the thermocline): its
+    # a layer with fewer than LAYER_LEVELS levels fitted in it (the cast ends inside the
+    # thermocline, or one coarse level above z_top): its gradient is not determined and its
     # parameters are the thermocline's extrapolation, not measured (the drawn model keeps them)
+    zg = zs[good]
     with np.errstate(invalid="ignore"):
-        beyond = (val[good, i_t] < dmin[good] - 1e-6, val[good, i_b] > dmax[good] + 1e-6)
+        used = (ws[good] > 0) & np.isfinite(ts[good])
+        n_above = (used & (zg >= dmin[good, None] - 1e-6) & (zg < val[good, i_t, None])).sum(-1)
+        n_below = (used & (zg > val[good, i_b, None]) & (zg <= dmax[good, None] + 1e-6)).sum(-1)
+        # no level in the layer, or fewer than LAYER_LEVELS over a layer thicker than
+        # LAYER_EXTENT (the mixed layer from the surface, where surface_temperature is
+        # given, to z_top; the deep layer from z_bottom to the deepest level)
+        beyond = (
+            (val[good, i_t] < dmin[good] - 1e-6)
+            | ((n_above < LAYER_LEVELS) & (val[good, i_t] > LAYER_EXTENT)),
+            (val[good, i_b] > dmax[good] + 1e-6)
+            | ((n_below < LAYER_LEVELS) & (dmax[good] - val[good, i_b] > LAYER_EXTENT)),
+        )
     for side, names_ in ((0, _ABOVE), (1, tuple(k for k in LAYER_PARAMS if k not in _ABOVE))):
         cols = [i for i, k in enumerate(names) if k in names_]
         thin = r[beyond[side]]
