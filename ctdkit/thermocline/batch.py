@@ -1221,13 +1221,14 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     r = rows[good]
     keep = [i for i, k in enumerate(names) if k not in PEAK_STAGE]
     layer = [i for i, k in enumerate(names) if k in LAYER_PARAMS]
-    out["model_values"][r] = val[good]
-    out["values"][np.ix_(r, keep)] = val[good][:, keep]
+    vg, lo, hi = val[good], dmin[good], dmax[good]
+    out["model_values"][r] = vg
+    out["values"][np.ix_(r, keep)] = vg[:, keep]
     out["stderr"][np.ix_(r, keep)] = se[good][:, keep]
     out["rmse"][r] = rm[good]
     out["n"][r] = nlev[good]
     # the range the model describes: the column it was fitted to
-    out["depth_min"][r], out["depth_max"][r] = dmin[good], dmax[good]
+    out["depth_min"][r], out["depth_max"][r] = lo, hi
     out["cold_surface"][r] = cold[good]
     # a failed column: the layer parameters would be the window's extrapolations
     bad = rows[~good]
@@ -1236,19 +1237,18 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
     # a layer with fewer than LAYER_LEVELS levels fitted in it (the cast ends inside the
     # thermocline, or one coarse level above z_top): its gradient is not determined and its
     # parameters are the thermocline's extrapolation, not measured (the drawn model keeps them)
-    zg = zs[good]
+    zg, tg = zs[good], ts[good]
+    vt, vb = vg[:, i_t], vg[:, i_b]
     with np.errstate(invalid="ignore"):
-        used = (ws[good] > 0) & np.isfinite(ts[good])
-        n_above = (used & (zg >= dmin[good, None] - 1e-6) & (zg < val[good, i_t, None])).sum(-1)
-        n_below = (used & (zg > val[good, i_b, None]) & (zg <= dmax[good, None] + 1e-6)).sum(-1)
+        used = (ws[good] > 0) & np.isfinite(tg)
+        n_above = (used & (zg >= lo[:, None] - 1e-6) & (zg < vt[:, None])).sum(-1)
+        n_below = (used & (zg > vb[:, None]) & (zg <= hi[:, None] + 1e-6)).sum(-1)
         # no level in the layer, or fewer than LAYER_LEVELS over a layer thicker than
         # LAYER_EXTENT (the mixed layer from the surface, where surface_temperature is
         # given, to z_top; the deep layer from z_bottom to the deepest level)
         beyond = (
-            (val[good, i_t] < dmin[good] - 1e-6)
-            | ((n_above < LAYER_LEVELS) & (val[good, i_t] > LAYER_EXTENT)),
-            (val[good, i_b] > dmax[good] + 1e-6)
-            | ((n_below < LAYER_LEVELS) & (dmax[good] - val[good, i_b] > LAYER_EXTENT)),
+            (vt < lo - 1e-6) | ((n_above < LAYER_LEVELS) & (vt > LAYER_EXTENT)),
+            (vb > hi + 1e-6) | ((n_below < LAYER_LEVELS) & (hi - vb > LAYER_EXTENT)),
         )
     for side, names_ in ((0, _ABOVE), (1, tuple(k for k in LAYER_PARAMS if k not in _ABOVE))):
         cols = [i for i, k in enumerate(names) if k in names_]
@@ -1256,7 +1256,4 @@ def _column_stage(out, rows, mdl, zs, ts, ws, g, zlo, zhi, *, lm, starts, restar
         out["values"][np.ix_(thin, cols)] = np.nan
         out["stderr"][np.ix_(thin, cols)] = np.nan
     # described range: the surface (shallowest level) to z_bottom + (z_bottom - z_top)
-    vt, vb = val[good, i_t], val[good, i_b]
-    out["rmse_column"][r] = _binned_rmse(
-        mdl, val[good][:, : len(mdl.params)], zs[good], ts[good], dmin[good], vb + (vb - vt)
-    )
+    out["rmse_column"][r] = _binned_rmse(mdl, vg[:, : len(mdl.params)], zg, tg, lo, vb + (vb - vt))
