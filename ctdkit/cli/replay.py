@@ -120,6 +120,7 @@ def run(args: argparse.Namespace) -> int:
 
     from ctdkit import datasets
     from ctdkit.esc import replay
+    from ctdkit.esc.mission import STATE_CODES
     from ctdkit.esc.recorded import NEAR_EQUAL
 
     if args.profile and args.file:
@@ -171,9 +172,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     m, c = summary, summary["config"]
     start = "default" if args.start_depth is None else f"{args.start_depth:g} m"
-    state = result.series["state"].values
-    if args.start_depth is None and (state == 2).any():  # the default's value: where ESC began
-        start = f"{float(result.series['z'].values[(state == 2).argmax()]):.2f} m (default)"
+    esc = result.series["state"].values == STATE_CODES["esc"]
+    if args.start_depth is None and esc.any():  # the default's value: where ESC began
+        start = f"{float(result.series['z'].values[esc.argmax()]):.2f} m (default)"
     print(f"field:             {result.field.name}")
     print(f"mission:           {result.mission}, {m['duration_s']:g} s at dt = {cfg.dt:g} s")
     print(

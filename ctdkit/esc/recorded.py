@@ -29,7 +29,7 @@ import numpy as np
 from ctdkit._typing import FloatArray
 from ctdkit.esc.config import ESCConfig
 from ctdkit.esc.environment import Field
-from ctdkit.esc.mission import PLATEAU
+from ctdkit.esc.mission import PLATEAU, STATE_CODES
 
 __all__ = [
     "DEPTH_MARGIN",
@@ -415,7 +415,7 @@ def convergence_note(result: Any) -> str | None:
             f"the largest gradient {g_max:.3g} °C/m is below the sensor noise "
             f"({noise:.3g} °C/m for σ = {cfg.noise:g} °C)"
         )
-    esc = s["state"].values == 2
+    esc = s["state"].values == STATE_CODES["esc"]
     if esc.any():
         i0 = int(np.argmax(esc))
         z0 = float(s["z_hat"].values[i0])
